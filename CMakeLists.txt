@@ -1,0 +1,54 @@
+cmake_minimum_required(VERSION 3.25)
+project(spwbc VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Header-only, fixed-size rigid-body dynamics and whole-body control for series-parallel legged robots")
+
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SPWBC_BUILD_TESTS "Build the spwbc tests" ${PROJECT_IS_TOP_LEVEL})
+option(SPWBC_BUILD_BENCHMARKS "Build the spwbc benchmarks" ${PROJECT_IS_TOP_LEVEL})
+option(SPWBC_BUILD_EXAMPLES "Build the spwbc examples" ${PROJECT_IS_TOP_LEVEL})
+
+find_package(Eigen3 3.4 REQUIRED CONFIG)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+add_library(spwbc INTERFACE)
+add_library(spwbc::spwbc ALIAS spwbc)
+target_compile_features(spwbc INTERFACE cxx_std_20)
+target_include_directories(spwbc INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(spwbc INTERFACE Eigen3::Eigen)
+
+install(TARGETS spwbc EXPORT spwbcTargets)
+install(DIRECTORY include/spwbc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT spwbcTargets NAMESPACE spwbc:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/spwbc)
+configure_package_config_file(cmake/spwbcConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/spwbcConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/spwbc)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/spwbcConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/spwbcConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/spwbcConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/spwbc)
+install(FILES models/biped.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/spwbc/models OPTIONAL)
+
+# Warnings used for every target of ours (not propagated to users).
+set(SPWBC_WARNINGS -Wall -Wextra -Werror -Wno-error=deprecated-declarations)
+
+if(SPWBC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SPWBC_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
+if(SPWBC_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+# Offline tools (MJCF generator, replay): built with the tests/examples, not installed as headers.
+if((SPWBC_BUILD_TESTS OR SPWBC_BUILD_EXAMPLES) AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/CMakeLists.txt)
+  add_subdirectory(tools)
+endif()

@@ -1,0 +1,105 @@
+#pragma once
+/// @file kinematics.hpp
+/// Forward kinematics (Featherstone ch. 3): body placements, and optionally body velocities and
+/// accelerations, all recursively from the root.
+///   λ(i)M_i = M_T,i M_J(q_i)                    (jointPlacement * joint transform)
+///   v_i = iX_λ(i) v_λ(i) + S_i q̇_i
+///   a_i = iX_λ(i) a_λ(i) + S_i q̈_i + v_i × S_i q̇_i     (body frame; Ṡ = 0 for our joints)
+/// Results: data.liMi, data.oMi, data.v, data.a. Gravity is not included in data.a.
+#include "spwbc/model/data.hpp"
+
+namespace spwbc {
+
+namespace detail {
+template <class Tree, int i>
+inline void fkPlacement(const Model<Tree>& model, Data<Tree>& data, const Vec<Tree::NQ>& q) {
+  using J = typename Tree::template JointAt<i>;
+  constexpr int p = Tree::parents[i];
+  if constexpr (J::NQ > 0)
+    data.liMi[i] = model.jointPlacement[i] * J::transform(model.axis[i], q.template segment<J::NQ>(Tree::idx_q[i]));
+  else
+    data.liMi[i] = model.jointPlacement[i];
+  if constexpr (p < 0)
+    data.oMi[i] = data.liMi[i];
+  else
+    data.oMi[i] = data.oMi[p] * data.liMi[i];
+}
+}  // namespace detail
+
+/// Placements only: data.liMi, data.oMi.
+template <class Tree>
+void forwardKinematics(const Model<Tree>& model, Data<Tree>& data, const Vec<Tree::NQ>& q) {
+  staticFor<Tree::NB>([&](auto I) { detail::fkPlacement<Tree, I>(model, data, q); });
+}
+
+/// Placements and body velocities (data.v, body frame).
+template <class Tree>
+void forwardKinematics(const Model<Tree>& model, Data<Tree>& data, const Vec<Tree::NQ>& q, const Vec<Tree::NV>& v) {
+  staticFor<Tree::NB>([&](auto I) {
+    constexpr int i = I;
+    using J = typename Tree::template JointAt<i>;
+    constexpr int p = Tree::parents[i];
+    detail::fkPlacement<Tree, i>(model, data, q);
+    Motion vi = Motion::Zero();
+    if constexpr (p >= 0) vi = data.liMi[i].actInvMotion(data.v[p]);
+    if constexpr (J::NV > 0) vi += J::motion(model.axis[i], v.template segment<J::NV>(Tree::idx_v[i]));
+    data.v[i] = vi;
+  });
+}
+
+/// Placements, body velocities and body accelerations (data.a, body frame, without gravity).
+template <class Tree>
+void forwardKinematics(const Model<Tree>& model, Data<Tree>& data, const Vec<Tree::NQ>& q, const Vec<Tree::NV>& v,
+                       const Vec<Tree::NV>& a) {
+  staticFor<Tree::NB>([&](auto I) {
+    constexpr int i = I;
+    using J = typename Tree::template JointAt<i>;
+    constexpr int p = Tree::parents[i];
+    detail::fkPlacement<Tree, i>(model, data, q);
+    Motion vi = Motion::Zero(), ai = Motion::Zero();
+    if constexpr (p >= 0) {
+      vi = data.liMi[i].actInvMotion(data.v[p]);
+      ai = data.liMi[i].actInvMotion(data.a[p]);
+    }
+    if constexpr (J::NV > 0) {
+      const Motion vJ = J::motion(model.axis[i], v.template segment<J::NV>(Tree::idx_v[i]));
+      vi += vJ;
+      ai += J::motion(model.axis[i], a.template segment<J::NV>(Tree::idx_v[i])) + crossMotion(vi, vJ);
+    }
+    data.v[i] = vi;
+    data.a[i] = ai;
+  });
+}
+
+/// Body velocities and the accelerations at v̇ = 0 (the bias accelerations from which J̇v is read,
+/// see algorithms/bias_acceleration.hpp).
+template <class Tree>
+void computeBiasAccelerations(const Model<Tree>& model, Data<Tree>& data, const Vec<Tree::NQ>& q,
+                              const Vec<Tree::NV>& v) {
+  staticFor<Tree::NB>([&](auto I) {
+    constexpr int i = I;
+    using J = typename Tree::template JointAt<i>;
+    constexpr int p = Tree::parents[i];
+    detail::fkPlacement<Tree, i>(model, data, q);
+    Motion vi = Motion::Zero(), ai = Motion::Zero();
+    if constexpr (p >= 0) {
+      vi = data.liMi[i].actInvMotion(data.v[p]);
+      ai = data.liMi[i].actInvMotion(data.a[p]);
+    }
+    if constexpr (J::NV > 0) {
+      const Motion vJ = J::motion(model.axis[i], v.template segment<J::NV>(Tree::idx_v[i]));
+      vi += vJ;
+      ai += crossMotion(vi, vJ);
+    }
+    data.v[i] = vi;
+    data.a[i] = ai;
+  });
+}
+
+/// Placement of a frame rigidly attached to body `body` at `placement` (body frame), in the world.
+template <class Tree>
+SE3 framePlacement(const Data<Tree>& data, int body, const SE3& placement = SE3()) {
+  return data.oMi[std::size_t(body)] * placement;
+}
+
+}  // namespace spwbc

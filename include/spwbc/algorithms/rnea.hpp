@@ -1,0 +1,79 @@
+#pragma once
+/// @file rnea.hpp
+/// Recursive Newton-Euler inverse dynamics (Featherstone Table 5.1):  τ = H(q) v̇ + C(q, v) + g(q),
+/// the left-hand side of the equations of motion (eq. 9). Gravity enters as a fictitious root
+/// acceleration a_0 = -g.
+///   forward:  v_i, a_i as in forwardKinematics;   f_i = I_i a_i + v_i ×* I_i v_i
+///   backward: τ_i = S_iᵀ f_i;   f_λ(i) += λ(i)X*_i f_i
+#include "spwbc/algorithms/kinematics.hpp"
+
+namespace spwbc {
+
+namespace detail {
+template <bool WithVelocity, bool WithAcceleration, class Tree, class Out>
+void rneaImpl(const Model<Tree>& model, Data<Tree>& data, const Vec<Tree::NQ>& q, const Vec<Tree::NV>* v,
+              const Vec<Tree::NV>* a, Out& tau) {
+  Motion a0 = Motion::Zero();
+  a0.tail<3>() = -model.gravity;
+  staticFor<Tree::NB>([&](auto I) {
+    constexpr int i = I;
+    using J = typename Tree::template JointAt<i>;
+    constexpr int p = Tree::parents[i];
+    detail::fkPlacement<Tree, i>(model, data, q);
+    Motion vi = Motion::Zero(), ai;
+    if constexpr (p >= 0) {
+      if constexpr (WithVelocity) vi = data.liMi[i].actInvMotion(data.v[p]);
+      ai = data.liMi[i].actInvMotion(data.a_gf[p]);
+    } else {
+      ai = data.liMi[i].actInvMotion(a0);
+    }
+    if constexpr (J::NV > 0) {
+      if constexpr (WithVelocity) {
+        const Motion vJ = J::motion(model.axis[i], v->template segment<J::NV>(Tree::idx_v[i]));
+        vi += vJ;
+        ai += crossMotion(vi, vJ);
+      }
+      if constexpr (WithAcceleration) ai += J::motion(model.axis[i], a->template segment<J::NV>(Tree::idx_v[i]));
+    }
+    data.v[i] = vi;
+    data.a_gf[i] = ai;
+    const Inertia& Y = model.inertia[i];
+    if constexpr (WithVelocity)
+      data.f[i] = Y * ai + crossForce(vi, Y * vi);
+    else
+      data.f[i] = Y * ai;
+  });
+  staticForReverse<Tree::NB>([&](auto I) {
+    constexpr int i = I;
+    using J = typename Tree::template JointAt<i>;
+    constexpr int p = Tree::parents[i];
+    if constexpr (J::NV > 0) tau.template segment<J::NV>(Tree::idx_v[i]) = J::projectForce(model.axis[i], data.f[i]);
+    if constexpr (p >= 0) data.f[p] += data.liMi[i].actForce(data.f[i]);
+  });
+}
+}  // namespace detail
+
+/// τ = H v̇ + C + g  (eq. 9, left-hand side). Result in data.tau.
+template <class Tree>
+const Vec<Tree::NV>& rnea(const Model<Tree>& model, Data<Tree>& data, const Vec<Tree::NQ>& q, const Vec<Tree::NV>& v,
+                          const Vec<Tree::NV>& a) {
+  detail::rneaImpl<true, true>(model, data, q, &v, &a, data.tau);
+  return data.tau;
+}
+
+/// C(q, v) + g(q), the non-linear effects (RNEA at v̇ = 0). Result in data.nle.
+template <class Tree>
+const Vec<Tree::NV>& nonLinearEffects(const Model<Tree>& model, Data<Tree>& data, const Vec<Tree::NQ>& q,
+                                      const Vec<Tree::NV>& v) {
+  detail::rneaImpl<true, false>(model, data, q, &v, nullptr, data.nle);
+  return data.nle;
+}
+
+/// g(q), the generalized gravity (RNEA at v = v̇ = 0). Result in data.g.
+template <class Tree>
+const Vec<Tree::NV>& computeGeneralizedGravity(const Model<Tree>& model, Data<Tree>& data, const Vec<Tree::NQ>& q) {
+  detail::rneaImpl<false, false>(model, data, q, nullptr, nullptr, data.g);
+  return data.g;
+}
+
+}  // namespace spwbc

@@ -1,0 +1,39 @@
+#pragma once
+/// @file config.hpp
+/// Common types of spwbc. Everything is fixed-size double precision Eigen; no header of spwbc
+/// allocates on the heap, throws or uses RTTI.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace spwbc {
+
+using Scalar = double;
+template <int R, int C>
+using Mat = Eigen::Matrix<Scalar, R, C>;
+template <int N>
+using Vec = Eigen::Matrix<Scalar, N, 1>;
+
+using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
+using Vector4 = Eigen::Matrix<Scalar, 4, 1>;
+using Vector6 = Eigen::Matrix<Scalar, 6, 1>;
+using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
+using Matrix6 = Eigen::Matrix<Scalar, 6, 6>;
+using Quaternion = Eigen::Quaternion<Scalar>;  // storage (x, y, z, w)
+
+/// Reference frame in which a Jacobian or a velocity is expressed (as Pinocchio's ReferenceFrame).
+enum class ReferenceFrame {
+  Local,               ///< body frame: [omega; v] of the frame origin, in frame axes
+  World,               ///< spatial velocity at the world origin, in world axes
+  LocalWorldAligned,   ///< [omega; d/dt p] of the frame origin, in world axes
+};
+
+constexpr const char* to_string(ReferenceFrame f) {
+  switch (f) {
+    case ReferenceFrame::Local: return "Local";
+    case ReferenceFrame::World: return "World";
+    case ReferenceFrame::LocalWorldAligned: return "LocalWorldAligned";
+  }
+  return "unknown";
+}
+
+}  // namespace spwbc

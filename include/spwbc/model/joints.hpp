@@ -1,0 +1,201 @@
+#pragma once
+/// @file joints.hpp
+/// Joint types. Each is a stateless type with compile-time sizes NQ, NV and static functions:
+///   transform(axis, q)              child-frame placement in the joint frame, M_J(q)
+///   motion(axis, qd)                joint velocity S qd (child frame, [angular; linear])
+///   subspace(axis)                  the 6×NV motion subspace S (child frame)
+///   projectForce(axis, F)           Sᵀ F for a 6×k block of forces
+///   integrate / difference / neutral / normalize    Lie-group operations on the joint's q
+/// S is constant in the child frame for every joint here, so the joint bias cJ = Ṡ qd is zero.
+///
+/// Configuration and velocity layouts:
+///   JointRevolute:  q = [angle],                          v = [rate]           (about `axis`)
+///   JointSpherical: q = [qx qy qz qw] (Eigen order),      v = omega (child frame)
+///   JointFreeFlyer: q = [px py pz qx qy qz qw] (world),   v = [omega; v] in the child (body)
+///                   frame, v = R^T d/dt p. MuJoCo uses [R v; omega] and (w,x,y,z): see
+///                   docs/conventions.md.
+///   JointFixed:     nq = nv = 0.
+#include "spwbc/spatial.hpp"
+
+namespace spwbc {
+
+enum class JointKind : std::uint8_t { Revolute, Spherical, FreeFlyer, Fixed };
+
+constexpr const char* to_string(JointKind k) {
+  switch (k) {
+    case JointKind::Revolute: return "revolute";
+    case JointKind::Spherical: return "spherical";
+    case JointKind::FreeFlyer: return "free-flyer";
+    case JointKind::Fixed: return "fixed";
+  }
+  return "unknown";
+}
+
+/// 1-DoF rotation about a fixed unit axis (model parameter, child = joint frame at q = 0).
+struct JointRevolute {
+  static constexpr JointKind kind = JointKind::Revolute;
+  static constexpr int NQ = 1, NV = 1;
+
+  template <class Q>
+  static SE3 transform(const Vector3& axis, const Eigen::MatrixBase<Q>& q) {
+    return SE3(exp3(axis * q[0]), Vector3::Zero());
+  }
+  template <class V>
+  static Motion motion(const Vector3& axis, const Eigen::MatrixBase<V>& qd) {
+    Motion m;
+    m.head<3>() = axis * qd[0];
+    m.tail<3>().setZero();
+    return m;
+  }
+  static Mat<6, 1> subspace(const Vector3& axis) {
+    Mat<6, 1> S;
+    S << axis, Vector3::Zero();
+    return S;
+  }
+  template <class F>
+  static Eigen::Matrix<Scalar, 1, F::ColsAtCompileTime> projectForce(const Vector3& axis, const Eigen::MatrixBase<F>& f) {
+    return axis.transpose() * f.template topRows<3>();
+  }
+  template <class Q, class V, class Out>
+  static void integrate(const Eigen::MatrixBase<Q>& q, const Eigen::MatrixBase<V>& v, const Eigen::MatrixBase<Out>& out_) {
+    const_cast<Eigen::MatrixBase<Out>&>(out_)[0] = q[0] + v[0];
+  }
+  template <class Q0, class Q1, class Out>
+  static void difference(const Eigen::MatrixBase<Q0>& q0, const Eigen::MatrixBase<Q1>& q1, const Eigen::MatrixBase<Out>& out_) {
+    const_cast<Eigen::MatrixBase<Out>&>(out_)[0] = q1[0] - q0[0];
+  }
+  template <class Out>
+  static void neutral(const Eigen::MatrixBase<Out>& q_) { const_cast<Eigen::MatrixBase<Out>&>(q_)[0] = 0.0; }
+  template <class Out>
+  static void normalize(const Eigen::MatrixBase<Out>&) {}
+};
+
+namespace detail {
+template <class Q>
+inline Quaternion quatFrom(const Eigen::MatrixBase<Q>& q4) {  // (x, y, z, w) storage
+  return Quaternion(q4[3], q4[0], q4[1], q4[2]);
+}
+template <class Out>
+inline void quatTo(const Quaternion& q, const Eigen::MatrixBase<Out>& out_) {
+  auto& out = const_cast<Eigen::MatrixBase<Out>&>(out_);
+  out[0] = q.x(); out[1] = q.y(); out[2] = q.z(); out[3] = q.w();
+}
+}  // namespace detail
+
+/// 3-DoF ball joint, unit quaternion (x, y, z, w); velocity = angular velocity in the child frame.
+struct JointSpherical {
+  static constexpr JointKind kind = JointKind::Spherical;
+  static constexpr int NQ = 4, NV = 3;
+
+  template <class Q>
+  static SE3 transform(const Vector3&, const Eigen::MatrixBase<Q>& q) {
+    return SE3(detail::quatFrom(q).normalized().toRotationMatrix(), Vector3::Zero());
+  }
+  template <class V>
+  static Motion motion(const Vector3&, const Eigen::MatrixBase<V>& qd) {
+    Motion m;
+    m.head<3>() = qd;
+    m.tail<3>().setZero();
+    return m;
+  }
+  static Mat<6, 3> subspace(const Vector3&) {
+    Mat<6, 3> S;
+    S << Matrix3::Identity(), Matrix3::Zero();
+    return S;
+  }
+  template <class F>
+  static Eigen::Matrix<Scalar, 3, F::ColsAtCompileTime> projectForce(const Vector3&, const Eigen::MatrixBase<F>& f) {
+    return f.template topRows<3>();
+  }
+  /// q ⊕ v = q · exp(v) (body-frame increment).
+  template <class Q, class V, class Out>
+  static void integrate(const Eigen::MatrixBase<Q>& q, const Eigen::MatrixBase<V>& v, const Eigen::MatrixBase<Out>& out) {
+    detail::quatTo((detail::quatFrom(q) * quatExp(v)).normalized(), out);
+  }
+  /// q1 ⊖ q0 = log(q0⁻¹ q1).
+  template <class Q0, class Q1, class Out>
+  static void difference(const Eigen::MatrixBase<Q0>& q0, const Eigen::MatrixBase<Q1>& q1, const Eigen::MatrixBase<Out>& out_) {
+    const_cast<Eigen::MatrixBase<Out>&>(out_) = quatLog(detail::quatFrom(q0).conjugate() * detail::quatFrom(q1));
+  }
+  template <class Out>
+  static void neutral(const Eigen::MatrixBase<Out>& q_) {
+    auto& q = const_cast<Eigen::MatrixBase<Out>&>(q_);
+    q << 0.0, 0.0, 0.0, 1.0;
+  }
+  template <class Out>
+  static void normalize(const Eigen::MatrixBase<Out>& q_) {
+    auto& q = const_cast<Eigen::MatrixBase<Out>&>(q_);
+    const Scalar n = q.norm();
+    if (n > 0) q /= n; else neutral(q_);
+  }
+};
+
+/// 6-DoF floating base. q = [p (world); quat (x,y,z,w)], v = body-frame [omega; v].
+/// The group is R³ × SO(3) with body-frame increments: q ⊕ v = (p + R v_lin, R exp(omega)).
+struct JointFreeFlyer {
+  static constexpr JointKind kind = JointKind::FreeFlyer;
+  static constexpr int NQ = 7, NV = 6;
+
+  template <class Q>
+  static SE3 transform(const Vector3&, const Eigen::MatrixBase<Q>& q) {
+    return SE3(detail::quatFrom(q.template tail<4>()).normalized().toRotationMatrix(), q.template head<3>());
+  }
+  template <class V>
+  static Motion motion(const Vector3&, const Eigen::MatrixBase<V>& qd) { return qd; }
+  static Mat<6, 6> subspace(const Vector3&) { return Mat<6, 6>::Identity(); }
+  template <class F>
+  static Eigen::Matrix<Scalar, 6, F::ColsAtCompileTime> projectForce(const Vector3&, const Eigen::MatrixBase<F>& f) {
+    return f;
+  }
+  template <class Q, class V, class Out>
+  static void integrate(const Eigen::MatrixBase<Q>& q, const Eigen::MatrixBase<V>& v, const Eigen::MatrixBase<Out>& out_) {
+    auto& out = const_cast<Eigen::MatrixBase<Out>&>(out_);
+    const Quaternion quat = detail::quatFrom(q.template tail<4>()).normalized();
+    const Vector3 p = q.template head<3>() + quat.toRotationMatrix() * v.template tail<3>();
+    detail::quatTo((quat * quatExp(v.template head<3>())).normalized(), out.template tail<4>());
+    out.template head<3>() = p;
+  }
+  template <class Q0, class Q1, class Out>
+  static void difference(const Eigen::MatrixBase<Q0>& q0, const Eigen::MatrixBase<Q1>& q1, const Eigen::MatrixBase<Out>& out_) {
+    auto& out = const_cast<Eigen::MatrixBase<Out>&>(out_);
+    const Quaternion a = detail::quatFrom(q0.template tail<4>()).normalized();
+    const Quaternion b = detail::quatFrom(q1.template tail<4>()).normalized();
+    out.template head<3>() = quatLog(a.conjugate() * b);
+    out.template tail<3>() = a.toRotationMatrix().transpose() * (q1.template head<3>() - q0.template head<3>());
+  }
+  template <class Out>
+  static void neutral(const Eigen::MatrixBase<Out>& q_) {
+    auto& q = const_cast<Eigen::MatrixBase<Out>&>(q_);
+    q << 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0;
+  }
+  template <class Out>
+  static void normalize(const Eigen::MatrixBase<Out>& q_) {
+    auto& q = const_cast<Eigen::MatrixBase<Out>&>(q_);
+    JointSpherical::normalize(q.template tail<4>());
+  }
+};
+
+/// Rigid attachment (nq = nv = 0): a body welded to its parent at the joint placement.
+struct JointFixed {
+  static constexpr JointKind kind = JointKind::Fixed;
+  static constexpr int NQ = 0, NV = 0;
+  template <class Q>
+  static SE3 transform(const Vector3&, const Eigen::MatrixBase<Q>&) { return SE3(); }
+  template <class V>
+  static Motion motion(const Vector3&, const Eigen::MatrixBase<V>&) { return Motion::Zero(); }
+  static Mat<6, 0> subspace(const Vector3&) { return {}; }
+  template <class F>
+  static Eigen::Matrix<Scalar, 0, F::ColsAtCompileTime> projectForce(const Vector3&, const Eigen::MatrixBase<F>&) {
+    return {};
+  }
+  template <class Q, class V, class Out>
+  static void integrate(const Eigen::MatrixBase<Q>&, const Eigen::MatrixBase<V>&, const Eigen::MatrixBase<Out>&) {}
+  template <class Q0, class Q1, class Out>
+  static void difference(const Eigen::MatrixBase<Q0>&, const Eigen::MatrixBase<Q1>&, const Eigen::MatrixBase<Out>&) {}
+  template <class Out>
+  static void neutral(const Eigen::MatrixBase<Out>&) {}
+  template <class Out>
+  static void normalize(const Eigen::MatrixBase<Out>&) {}
+};
+
+}  // namespace spwbc

@@ -1,0 +1,56 @@
+#pragma once
+/// @file model.hpp
+/// Model: the constant parameters of a tree (Pinocchio-style Model/Data split). Sizes come from the
+/// Tree type; the values (placements, axes, inertias, limits, names) are filled once at start-up.
+#include <cstring>
+
+#include "spwbc/model/tree.hpp"
+
+namespace spwbc {
+
+template <class TreeT>
+struct Model {
+  using Tree = TreeT;
+  static constexpr int NB = Tree::NB;
+  static constexpr int NQ = Tree::NQ;
+  static constexpr int NV = Tree::NV;
+  using ConfigVector = Vec<NQ>;
+  using TangentVector = Vec<NV>;
+
+  /// Placement of joint i's frame in its parent body's frame (λ(i)M_J0); the body frame of i is
+  /// the joint frame moved by the joint: λ(i)M_i(q) = jointPlacement[i] * M_J(q_i).
+  std::array<SE3, NB> jointPlacement{};
+  /// Joint axis in the joint frame (unit vector; used by revolute joints only).
+  std::array<Vector3, NB> axis{};
+  /// Spatial inertia of each body about its body-frame origin, in body axes.
+  std::array<Inertia, NB> inertia{};
+  /// Body names (also the joint names), e.g. "l_knee". Static strings, never owned.
+  std::array<const char*, NB> names{};
+
+  ConfigVector lowerPositionLimit = ConfigVector::Constant(-1e10);
+  ConfigVector upperPositionLimit = ConfigVector::Constant(1e10);
+  TangentVector velocityLimit = TangentVector::Constant(1e10);
+  /// Motor torque limit per DoF (0 for passive joints, which have no motor).
+  TangentVector effortLimit = TangentVector::Zero();
+  Vector3 gravity = Vector3(0.0, 0.0, -9.81);
+
+  Model() {
+    for (auto& a : axis) a = Vector3::UnitZ();
+    for (auto& n : names) n = "";
+  }
+
+  /// Body index of `name`, or -1 if there is none.
+  int bodyId(const char* name) const {
+    for (int i = 0; i < NB; ++i)
+      if (std::strcmp(names[std::size_t(i)], name) == 0) return i;
+    return -1;
+  }
+  /// Sum of all body masses.
+  Scalar totalMass() const {
+    Scalar m = 0;
+    for (const auto& Y : inertia) m += Y.m;
+    return m;
+  }
+};
+
+}  // namespace spwbc

@@ -1,0 +1,210 @@
+#pragma once
+/// @file biped.hpp
+/// The reference biped (the embedded default, ../docs/model.md): modelled after the paper's robot,
+/// about 1.55 m and 60 kg, arms and head lumped into the pelvis/torso body.
+///
+/// Spanning tree (Fig. 2), 21 bodies, nq = 7 + 2·16 = 39, nv = 6 + 2·14 = 34:
+///   0  pelvis            free-flyer                      (floating base)
+///   per leg (left 1..10, right 11..20), offsets o = 0 / 10:
+///   o+1  hip_yaw         revolute z   actuated  serial
+///   o+2  hip_roll        revolute x   actuated  serial
+///   o+3  hip_pitch       revolute y   actuated  serial    (thigh)
+///   o+4  knee            revolute y   actuated  serial    (shank; the parallelogram knee collapsed
+///                                                          to an equivalent actuated joint)
+///   o+5  ankle_pitch     revolute y   passive   serial    (universal-joint cross)
+///   o+6  ankle_roll      revolute x   passive   serial    (foot)
+///   o+7  motor_a         revolute y   actuated  parallel  (crank A on the shank, long rod)
+///   o+8  rod_a           spherical    passive   parallel  (ball joint at crank A's tip)
+///   o+9  motor_b         revolute y   actuated  parallel  (crank B, short rod)
+///   o+10 rod_b           spherical    passive   parallel
+/// Each rod's far end meets the foot at a spherical closure (3 rows): 4 loops, 12 loop rows; they
+/// are closed by the loops layer (and by MuJoCo <connect> equalities in models/biped.xml). The
+/// geometry is assembled at the neutral configuration (all angles zero, identity quaternions).
+#include "spwbc/model/configuration.hpp"
+#include "spwbc/model/data.hpp"
+
+#include <numbers>
+
+namespace spwbc::robots {
+
+// clang-format off
+using BipedTree = Tree<
+    Link<JointFreeFlyer, -1, Actuation::Unactuated>,                          // 0 pelvis
+    // left leg
+    Link<JointRevolute, 0, Actuation::Actuated>,                              // 1 l_hip_yaw
+    Link<JointRevolute, 1, Actuation::Actuated>,                              // 2 l_hip_roll
+    Link<JointRevolute, 2, Actuation::Actuated>,                              // 3 l_hip_pitch
+    Link<JointRevolute, 3, Actuation::Actuated>,                              // 4 l_knee
+    Link<JointRevolute, 4, Actuation::Passive>,                               // 5 l_ankle_pitch
+    Link<JointRevolute, 5, Actuation::Passive>,                               // 6 l_ankle_roll
+    Link<JointRevolute, 4, Actuation::Actuated, Mechanism::Parallel>,         // 7 l_motor_a
+    Link<JointSpherical, 7, Actuation::Passive, Mechanism::Parallel>,         // 8 l_rod_a
+    Link<JointRevolute, 4, Actuation::Actuated, Mechanism::Parallel>,         // 9 l_motor_b
+    Link<JointSpherical, 9, Actuation::Passive, Mechanism::Parallel>,         // 10 l_rod_b
+    // right leg
+    Link<JointRevolute, 0, Actuation::Actuated>,                              // 11 r_hip_yaw
+    Link<JointRevolute, 11, Actuation::Actuated>,                             // 12 r_hip_roll
+    Link<JointRevolute, 12, Actuation::Actuated>,                             // 13 r_hip_pitch
+    Link<JointRevolute, 13, Actuation::Actuated>,                             // 14 r_knee
+    Link<JointRevolute, 14, Actuation::Passive>,                              // 15 r_ankle_pitch
+    Link<JointRevolute, 15, Actuation::Passive>,                              // 16 r_ankle_roll
+    Link<JointRevolute, 14, Actuation::Actuated, Mechanism::Parallel>,        // 17 r_motor_a
+    Link<JointSpherical, 17, Actuation::Passive, Mechanism::Parallel>,        // 18 r_rod_a
+    Link<JointRevolute, 14, Actuation::Actuated, Mechanism::Parallel>,        // 19 r_motor_b
+    Link<JointSpherical, 19, Actuation::Passive, Mechanism::Parallel>>;       // 20 r_rod_b
+// clang-format on
+
+using BipedModel = Model<BipedTree>;
+using BipedData = Data<BipedTree>;
+
+static_assert(BipedTree::NV == 34 && BipedTree::NQ == 39 && BipedTree::NB == 21);
+static_assert(BipedTree::NV_ACTUATED == 12 && BipedTree::NV_PASSIVE == 16);
+static_assert(BipedTree::NV_SERIAL == 12 && BipedTree::NV_PARALLEL == 16);
+
+/// Body indices of the reference biped.
+struct BipedBodies {
+  static constexpr int pelvis = 0;
+  static constexpr int hip_yaw[2] = {1, 11}, hip_roll[2] = {2, 12}, hip_pitch[2] = {3, 13}, knee[2] = {4, 14};
+  static constexpr int ankle_pitch[2] = {5, 15}, ankle_roll[2] = {6, 16};
+  static constexpr int motor_a[2] = {7, 17}, rod_a[2] = {8, 18}, motor_b[2] = {9, 19}, rod_b[2] = {10, 20};
+  static constexpr int foot[2] = {6, 16};  ///< the foot is the ankle-roll body
+};
+
+/// Geometry of one 2RSS-1U ankle in its shank (knee-body) and foot frames. Side s = +1 left, -1 right.
+struct AnkleGeometry {
+  Vector3 ujoint;          ///< universal-joint centre in the shank frame
+  Vector3 crank_pivot[2];  ///< motor A / B pivot in the shank frame (axis: shank y)
+  Scalar crank_length[2];  ///< crank lengths; the crank points along -x at motor angle 0
+  Scalar rod_length[2];    ///< rod lengths (A long, B short); rod along -z of its ball-joint frame at q0
+  Vector3 foot_attach[2];  ///< rod end attachment on the foot, foot (ankle-roll) frame
+};
+
+/// Parameters of the reference biped that are not in Model: ankle geometry, contact vertices.
+struct BipedGeometry {
+  AnkleGeometry ankle[2];
+  /// Foot sole vertices in the foot frame (4 per foot, the contact points of eq. 15).
+  Vector3 foot_vertices[4];
+  Scalar friction = 0.6;  ///< μ of the friction pyramid (Sec. IV-B3)
+  Scalar sole_height;     ///< sole below the ankle centre
+  Scalar standing_height; ///< pelvis height with straight legs and flat feet
+};
+
+inline constexpr const char* kBipedNames[21] = {
+    "pelvis",
+    "l_hip_yaw", "l_hip_roll", "l_hip_pitch", "l_knee", "l_ankle_pitch", "l_ankle_roll",
+    "l_motor_a", "l_rod_a", "l_motor_b", "l_rod_b",
+    "r_hip_yaw", "r_hip_roll", "r_hip_pitch", "r_knee", "r_ankle_pitch", "r_ankle_roll",
+    "r_motor_a", "r_rod_a", "r_motor_b", "r_rod_b"};
+
+namespace detail {
+inline Inertia boxLike(Scalar m, const Vector3& com, Scalar ixx, Scalar iyy, Scalar izz) {
+  return Inertia::FromMassComInertia(m, com, Vector3(ixx, iyy, izz).asDiagonal());
+}
+}  // namespace detail
+
+/// Dimensions [m] of the reference biped.
+struct BipedDimensions {
+  static constexpr Scalar hip_y = 0.10, hip_yaw_z = -0.08, hip_roll_z = -0.06, hip_pitch_z = -0.04;
+  static constexpr Scalar thigh = 0.40, shank = 0.38, sole = 0.06;
+  static constexpr Scalar crank = 0.05, motor_y = 0.035;
+  static constexpr Scalar motor_a_height = 0.30, motor_b_height = 0.20;  ///< above the ankle centre
+  static constexpr Scalar attach_x = -0.05, attach_z = -0.02;            ///< on the foot, ankle frame
+};
+
+inline BipedGeometry bipedGeometry() {
+  using D = BipedDimensions;
+  BipedGeometry g;
+  for (int side = 0; side < 2; ++side) {
+    const Scalar s = side == 0 ? 1.0 : -1.0;
+    AnkleGeometry& a = g.ankle[side];
+    a.ujoint = Vector3(0, 0, -D::shank);
+    a.crank_pivot[0] = Vector3(0, s * D::motor_y, -D::shank + D::motor_a_height);
+    a.crank_pivot[1] = Vector3(0, -s * D::motor_y, -D::shank + D::motor_b_height);
+    a.crank_length[0] = a.crank_length[1] = D::crank;
+    a.rod_length[0] = D::motor_a_height - D::attach_z;
+    a.rod_length[1] = D::motor_b_height - D::attach_z;
+    a.foot_attach[0] = Vector3(D::attach_x, s * D::motor_y, D::attach_z);
+    a.foot_attach[1] = Vector3(D::attach_x, -s * D::motor_y, D::attach_z);
+  }
+  g.foot_vertices[0] = Vector3(0.14, 0.05, -D::sole);
+  g.foot_vertices[1] = Vector3(0.14, -0.05, -D::sole);
+  g.foot_vertices[2] = Vector3(-0.08, 0.05, -D::sole);
+  g.foot_vertices[3] = Vector3(-0.08, -0.05, -D::sole);
+  g.sole_height = D::sole;
+  g.standing_height = -(D::hip_yaw_z + D::hip_roll_z + D::hip_pitch_z) + D::thigh + D::shank + D::sole;
+  return g;
+}
+
+/// Builds the reference biped Model (placements, axes, inertias, limits, names).
+inline BipedModel makeBipedModel() {
+  using D = BipedDimensions;
+  using B = BipedBodies;
+  BipedModel m;
+  const BipedGeometry geo = bipedGeometry();
+  for (int i = 0; i < 21; ++i) m.names[std::size_t(i)] = kBipedNames[i];
+
+  // Pelvis + torso + arms + head: 35.8 kg, CoM 0.25 m above the pelvis origin.
+  m.inertia[0] = detail::boxLike(35.8, Vector3(0, 0, 0.25), 1.56, 1.35, 0.75);
+  m.lowerPositionLimit.head<7>() << -1, -1, 0.5, -1, -1, -1, -1;
+  m.upperPositionLimit.head<7>() << 1, 1, 1.2, 1, 1, 1, 1;
+
+  const Vector3 X = Vector3::UnitX(), Y = Vector3::UnitY(), Z = Vector3::UnitZ();
+  for (int side = 0; side < 2; ++side) {
+    const Scalar s = side == 0 ? 1.0 : -1.0;
+    const AnkleGeometry& a = geo.ankle[side];
+    auto set = [&](int body, const Vector3& pos, const Vector3& axis, const Inertia& Y_) {
+      m.jointPlacement[std::size_t(body)] = SE3(Matrix3::Identity(), pos);
+      m.axis[std::size_t(body)] = axis;
+      m.inertia[std::size_t(body)] = Y_;
+    };
+    set(B::hip_yaw[side], Vector3(0, s * D::hip_y, D::hip_yaw_z), Z, detail::boxLike(1.5, Vector3(0, 0, -0.04), 0.002, 0.002, 0.002));
+    set(B::hip_roll[side], Vector3(0, 0, D::hip_roll_z), X, detail::boxLike(2.0, Vector3(0, 0, -0.02), 0.003, 0.003, 0.003));
+    set(B::hip_pitch[side], Vector3(0, 0, D::hip_pitch_z), Y, detail::boxLike(4.5, Vector3(0, 0.0, -0.15), 0.06, 0.06, 0.008));
+    set(B::knee[side], Vector3(0, 0, -D::thigh), Y, detail::boxLike(2.6, Vector3(0, 0, -0.12), 0.03, 0.03, 0.004));
+    set(B::ankle_pitch[side], a.ujoint, Y, detail::boxLike(0.1, Vector3::Zero(), 2e-5, 2e-5, 2e-5));
+    set(B::ankle_roll[side], Vector3::Zero(), X, detail::boxLike(1.2, Vector3(0.03, 0, -0.04), 0.001, 0.004, 0.0045));
+    for (int r = 0; r < 2; ++r) {
+      const int motor = r == 0 ? B::motor_a[side] : B::motor_b[side];
+      const int rod = r == 0 ? B::rod_a[side] : B::rod_b[side];
+      const Scalar L = a.rod_length[r], c = a.crank_length[r];
+      set(motor, a.crank_pivot[r], Y, detail::boxLike(0.05, Vector3(-0.5 * c, 0, 0), 1e-6, 1.2e-5, 1.2e-5));
+      set(rod, Vector3(-c, 0, 0), Z, detail::boxLike(0.05, Vector3(0, 0, -0.5 * L), 0.05 * L * L / 12, 0.05 * L * L / 12, 2e-6));
+    }
+    // Limits (q index = v index + 1 for the joints after the free-flyer, except the ball joints).
+    auto lim = [&](int body, Scalar lo, Scalar hi, Scalar vel, Scalar eff) {
+      const int iq = BipedTree::idx_q[std::size_t(body)], iv = BipedTree::idx_v[std::size_t(body)];
+      m.lowerPositionLimit[iq] = lo;
+      m.upperPositionLimit[iq] = hi;
+      m.velocityLimit[iv] = vel;
+      m.effortLimit[iv] = eff;
+    };
+    lim(B::hip_yaw[side], -0.6, 0.6, 12, 150);
+    lim(B::hip_roll[side], -0.5, 0.5, 12, 150);
+    lim(B::hip_pitch[side], -2.0, 0.6, 15, 150);
+    lim(B::knee[side], 0.0, 2.3, 15, 200);
+    lim(B::ankle_pitch[side], -50 * std::numbers::pi / 180, 30 * std::numbers::pi / 180, 15, 0);
+    lim(B::ankle_roll[side], -25 * std::numbers::pi / 180, 25 * std::numbers::pi / 180, 15, 0);
+    lim(B::motor_a[side], -1.5, 1.5, 20, 60);
+    lim(B::motor_b[side], -1.5, 1.5, 20, 60);
+    for (int rod : {B::rod_a[side], B::rod_b[side]}) {
+      const int iq = BipedTree::idx_q[std::size_t(rod)], iv = BipedTree::idx_v[std::size_t(rod)];
+      m.lowerPositionLimit.segment<4>(iq).setConstant(-1.0);
+      m.upperPositionLimit.segment<4>(iq).setConstant(1.0);
+      m.velocityLimit.segment<3>(iv).setConstant(30);
+      m.effortLimit.segment<3>(iv).setZero();
+    }
+  }
+  m.velocityLimit.head<6>().setConstant(10);
+  return m;
+}
+
+/// Standing configuration: pelvis at the straight-leg standing height, everything else neutral.
+inline Vec<BipedTree::NQ> bipedStandingConfiguration() {
+  Vec<BipedTree::NQ> q = Vec<BipedTree::NQ>::Zero();
+  q[2] = bipedGeometry().standing_height;
+  q[6] = 1.0;
+  for (int b : {8, 10, 18, 20}) q[BipedTree::idx_q[std::size_t(b)] + 3] = 1.0;
+  return q;
+}
+
+}  // namespace spwbc::robots

@@ -1,0 +1,85 @@
+#pragma once
+/// @file inertia.hpp
+/// Spatial inertia of a rigid body about a frame origin O (Featherstone eq. 2.63, [angular; linear]):
+///   I_O = [ I_o   [h]x ; [h]xᵀ  m 1 ],  h = m c,  I_o = I_c - m [c]x²
+/// stored as (m, h, I_o) so that sums (composite inertias) are plain additions.
+#include "spwbc/spatial/se3.hpp"
+
+namespace spwbc {
+
+struct Inertia {
+  Scalar m = 0.0;                  ///< mass [kg]
+  Vector3 h = Vector3::Zero();     ///< first moment m c [kg m]
+  Matrix3 I = Matrix3::Zero();     ///< rotational inertia about the frame origin [kg m²]
+
+  static Inertia Zero() { return Inertia(); }
+  /// From mass, centre of mass c (in this frame) and rotational inertia about the CoM, I_c.
+  static Inertia FromMassComInertia(Scalar mass, const Vector3& c, const Matrix3& Ic) {
+    Inertia Y;
+    Y.m = mass;
+    Y.h = mass * c;
+    Y.I = Ic - mass * skewSquare(c, c);
+    return Y;
+  }
+  Vector3 com() const { return m > 0 ? Vector3(h / m) : Vector3::Zero(); }
+  /// Rotational inertia about the centre of mass.
+  Matrix3 inertiaAboutCom() const { return m > 0 ? Matrix3(I + skewSquare(h, h) / m) : I; }
+
+  Inertia& operator+=(const Inertia& o) {
+    m += o.m;
+    h += o.h;
+    I += o.I;
+    return *this;
+  }
+  Inertia operator+(const Inertia& o) const {
+    Inertia r = *this;
+    r += o;
+    return r;
+  }
+
+  /// Momentum f = I_O v = [I_o w + h × v_lin; m v_lin - h × w].
+  Force operator*(const Motion& v) const {
+    Force f;
+    f.head<3>().noalias() = I * v.head<3>();
+    f.head<3>() += h.cross(v.tail<3>());
+    f.tail<3>() = m * v.tail<3>() - h.cross(v.head<3>());
+    return f;
+  }
+
+  /// Column-wise I_O S for a 6×k block (e.g. a joint motion subspace). `in`, `out` may not alias.
+  template <class In, class Out>
+  void mulBlock(const Eigen::MatrixBase<In>& in, const Eigen::MatrixBase<Out>& out_) const {
+    auto& out = const_cast<Eigen::MatrixBase<Out>&>(out_);
+    for (Eigen::Index k = 0; k < in.cols(); ++k) {
+      const Vector3 w = in.template block<3, 1>(0, k);
+      const Vector3 v = in.template block<3, 1>(3, k);
+      out.template block<3, 1>(0, k) = I * w + h.cross(v);
+      out.template block<3, 1>(3, k) = m * v - h.cross(w);
+    }
+  }
+
+  /// The 6×6 matrix.
+  Matrix6 matrix() const {
+    Matrix6 M;
+    M.topLeftCorner<3, 3>() = I;
+    M.topRightCorner<3, 3>() = skew(h);
+    M.bottomLeftCorner<3, 3>() = skew(h).transpose();
+    M.bottomRightCorner<3, 3>() = m * Matrix3::Identity();
+    return M;
+  }
+
+  /// Expressed in frame a, given aMb (this inertia in frame b): aX*b I bXa.
+  /// With h_r = R h: m' = m, h' = h_r + m p, I' = R I Rᵀ - ([p]x[h_r]x + [h_r]x[p]x + m [p]x²).
+  Inertia transformed(const SE3& aMb) const {
+    Inertia r;
+    r.m = m;
+    const Vector3 hr = aMb.R * h;
+    r.h = hr + m * aMb.p;
+    r.I.noalias() = aMb.R * I * aMb.R.transpose();
+    const Matrix3 ph = skewSquare(aMb.p, hr);
+    r.I -= ph + ph.transpose() + m * skewSquare(aMb.p, aMb.p);
+    return r;
+  }
+};
+
+}  // namespace spwbc

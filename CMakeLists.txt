@@ -11,6 +11,7 @@ option(SPWBC_BUILD_BENCHMARKS "Build the spwbc benchmarks" ${PROJECT_IS_TOP_LEVE
 option(SPWBC_BUILD_EXAMPLES "Build the spwbc examples" ${PROJECT_IS_TOP_LEVEL})
 
 find_package(Eigen3 3.4 REQUIRED CONFIG)
+set(CMAKE_CXX_EXTENSIONS OFF)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)

@@ -1,49 +1,61 @@
 #pragma once
 /// @file crba.hpp
-/// Composite-rigid-body algorithm (Featherstone Table 6.2): the joint-space inertia matrix H(q) of
-/// eq. 9, full and symmetric, in data.M.
-///   I^c_i = I_i + Σ_children λX*_c I^c_c cX_λ;   F = I^c_i S_i;   H_ii = S_iᵀ F;
-///   then walking j up the ancestors: F = λ(j)X*_j F, H_λ(j) i = S_λ(j)ᵀ F (and its transpose).
-/// The ancestor walk is unrolled at compile time, so every block has a fixed size.
+/// Composite-rigid-body algorithm (Featherstone Table 6.2) for the joint-space inertia matrix H(q)
+/// of eq. 9, full and symmetric, in data.M. World-frame variant (as Pinocchio's default): with the
+/// motion subspaces J_i = oX_i S_i and the inertias I^c_i expressed in the world frame, composite
+/// inertias are plain sums and every block is a product of small fixed-size matrices:
+///   I^c_i = oI_i + Σ_children I^c_c;   F_i = I^c_i J_i;   H_ji = J_jᵀ F_i  for j ∈ ancestors(i) ∪ {i}.
+/// The ancestor walk is unrolled at compile time. Side results: data.oMi, data.liMi, data.J (the
+/// World-frame joint Jacobians, as computeJointJacobians) and data.Ycrb (world frame).
+/// Entries of DoFs on different branches are structural zeros: they are zero from Data's
+/// construction and never written.
 #include "spwbc/algorithms/kinematics.hpp"
 
 namespace spwbc {
 
 namespace detail {
 template <class Tree, int i, int j, int NVI>
-inline void crbaAncestors(const Model<Tree>& model, Data<Tree>& data, Mat<6, NVI>& F) {
+inline void crbaAncestors(Data<Tree>& data, const Mat<6, NVI>& F) {
   constexpr int p = Tree::parents[j];
   if constexpr (p >= 0) {
-    actForceBlock(data.liMi[j], F, F);
-    using JP = typename Tree::template JointAt<p>;
-    if constexpr (JP::NV > 0) {
-      const auto blk = JP::projectForce(model.axis[p], F);
-      data.M.template block<JP::NV, NVI>(Tree::idx_v[p], Tree::idx_v[i]) = blk;
-      data.M.template block<NVI, JP::NV>(Tree::idx_v[i], Tree::idx_v[p]) = blk.transpose();
+    constexpr int NVP = Tree::nvs[p];
+    if constexpr (NVP > 0) {
+      const Mat<NVP, NVI> blk = data.J.template middleCols<NVP>(Tree::idx_v[p]).transpose() * F;
+      data.M.template block<NVP, NVI>(Tree::idx_v[p], Tree::idx_v[i]) = blk;
+      data.M.template block<NVI, NVP>(Tree::idx_v[i], Tree::idx_v[p]) = blk.transpose();
     }
-    crbaAncestors<Tree, i, p, NVI>(model, data, F);
+    crbaAncestors<Tree, i, p, NVI>(data, F);
   }
 }
 }  // namespace detail
 
-/// H(q) in data.M (full symmetric; entries of DoFs on different branches are zero).
+/// H(q) in data.M (full symmetric).
 template <class Tree>
 const Mat<Tree::NV, Tree::NV>& crba(const Model<Tree>& model, Data<Tree>& data, const Vec<Tree::NQ>& q) {
-  forwardKinematics(model, data, q);
-  for (int i = 0; i < Tree::NB; ++i) data.Ycrb[std::size_t(i)] = model.inertia[std::size_t(i)];
-  data.M.setZero();
+  staticFor<Tree::NB>([&](auto I) {
+    constexpr int i = I;
+    using J = typename Tree::template JointAt<i>;
+    detail::fkPlacement<Tree, i>(model, data, q);
+    if constexpr (J::NV > 0)
+      actMotionBlock(data.oMi[i], J::subspace(model.axis[i]), data.J.template middleCols<J::NV>(Tree::idx_v[i]));
+    data.Ycrb[i] = model.inertia[i].transformed(data.oMi[i]);
+  });
   staticForReverse<Tree::NB>([&](auto I) {
     constexpr int i = I;
     using J = typename Tree::template JointAt<i>;
     constexpr int p = Tree::parents[i];
     if constexpr (J::NV > 0) {
-      const Mat<6, J::NV> S = J::subspace(model.axis[i]);
-      Mat<6, J::NV> F = Mat<6, J::NV>::Zero();
-      data.Ycrb[i].mulBlock(S, F);
-      data.M.template block<J::NV, J::NV>(Tree::idx_v[i], Tree::idx_v[i]) = J::projectForce(model.axis[i], F);
-      detail::crbaAncestors<Tree, i, i, J::NV>(model, data, F);
+      const auto Ji = data.J.template middleCols<J::NV>(Tree::idx_v[i]);
+      const Mat<6, J::NV> F = data.Ycrb[i].mulBlock(Ji);
+      if constexpr (J::NV == 1) {
+        data.M(Tree::idx_v[i], Tree::idx_v[i]) = Ji.col(0).dot(F.col(0));
+      } else {  // symmetrise the diagonal block so that H == Hᵀ exactly
+        const Mat<J::NV, J::NV> Hii = Ji.transpose() * F;
+        data.M.template block<J::NV, J::NV>(Tree::idx_v[i], Tree::idx_v[i]) = 0.5 * (Hii + Hii.transpose());
+      }
+      detail::crbaAncestors<Tree, i, i, J::NV>(data, F);
     }
-    if constexpr (p >= 0) data.Ycrb[p] += data.Ycrb[i].transformed(data.liMi[i]);
+    if constexpr (p >= 0) data.Ycrb[p] += data.Ycrb[i];
   });
   return data.M;
 }

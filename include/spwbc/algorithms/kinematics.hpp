@@ -11,18 +11,36 @@
 namespace spwbc {
 
 namespace detail {
-template <class Tree, int i>
+/// λ(i)M_i = jointPlacement_i * M_J(q_i); with WithWorld also oM_i = oM_λ(i) λ(i)M_i.
+/// RNEA and CRBA only need the local placements (WithWorld = false).
+template <class Tree, int i, bool WithWorld = true>
 inline void fkPlacement(const Model<Tree>& model, Data<Tree>& data, const Vec<Tree::NQ>& q) {
   using J = typename Tree::template JointAt<i>;
   constexpr int p = Tree::parents[i];
-  if constexpr (J::NQ > 0)
-    data.liMi[i] = model.jointPlacement[i] * J::transform(model.axis[i], q.template segment<J::NQ>(Tree::idx_q[i]));
-  else
-    data.liMi[i] = model.jointPlacement[i];
-  if constexpr (p < 0)
-    data.oMi[i] = data.liMi[i];
-  else
-    data.oMi[i] = data.oMi[p] * data.liMi[i];
+  const SE3& P = model.jointPlacement[i];
+  SE3& M = data.liMi[i];
+  if constexpr (J::kind == JointKind::Revolute || J::kind == JointKind::Spherical) {
+    // M_J is a pure rotation: skip the translation product, and the rotation product when the
+    // placement has none (the common case).
+    const SE3 MJ = J::transform(model.axis[i], q.template segment<J::NQ>(Tree::idx_q[i]));
+    const Matrix3& Rp = P.R;
+    if (Rp(0, 0) == 1.0 && Rp(1, 1) == 1.0 && Rp(2, 2) == 1.0 && Rp(0, 1) == 0.0 && Rp(0, 2) == 0.0 &&
+        Rp(1, 2) == 0.0 && Rp(1, 0) == 0.0 && Rp(2, 0) == 0.0 && Rp(2, 1) == 0.0)
+      M.R = MJ.R;
+    else
+      M.R.noalias() = Rp * MJ.R;
+    M.p = P.p;
+  } else if constexpr (J::NQ > 0) {
+    M = P * J::transform(model.axis[i], q.template segment<J::NQ>(Tree::idx_q[i]));
+  } else {
+    M = P;
+  }
+  if constexpr (WithWorld) {
+    if constexpr (p < 0)
+      data.oMi[i] = M;
+    else
+      data.oMi[i] = data.oMi[p] * M;
+  }
 }
 }  // namespace detail
 

@@ -5,6 +5,7 @@
 /// acceleration a_0 = -g.
 ///   forward:  v_i, a_i as in forwardKinematics;   f_i = I_i a_i + v_i ×* I_i v_i
 ///   backward: τ_i = S_iᵀ f_i;   f_λ(i) += λ(i)X*_i f_i
+/// Updates data.liMi, data.v, data.a_gf, data.f (not data.oMi: call forwardKinematics for poses).
 #include "spwbc/algorithms/kinematics.hpp"
 
 namespace spwbc {
@@ -19,7 +20,7 @@ void rneaImpl(const Model<Tree>& model, Data<Tree>& data, const Vec<Tree::NQ>& q
     constexpr int i = I;
     using J = typename Tree::template JointAt<i>;
     constexpr int p = Tree::parents[i];
-    detail::fkPlacement<Tree, i>(model, data, q);
+    detail::fkPlacement<Tree, i, false>(model, data, q);
     Motion vi = Motion::Zero(), ai;
     if constexpr (p >= 0) {
       if constexpr (WithVelocity) vi = data.liMi[i].actInvMotion(data.v[p]);

@@ -38,7 +38,28 @@ struct JointRevolute {
 
   template <class Q>
   static SE3 transform(const Vector3& axis, const Eigen::MatrixBase<Q>& q) {
-    return SE3(exp3(axis * q[0]), Vector3::Zero());
+    return SE3(rotation(axis, q[0]), Vector3::Zero());
+  }
+  /// Rotation by angle t about the unit axis a: R = c I + s [a]x + (1 - c) a aᵀ (Rodrigues), with
+  /// a shortcut for the coordinate axes.
+  static Matrix3 rotation(const Vector3& a, Scalar t) {
+    const Scalar c = std::cos(t), s = std::sin(t);
+    Matrix3 R;
+    if (a.x() == 1.0 && a.y() == 0.0 && a.z() == 0.0) {
+      R << 1, 0, 0, 0, c, -s, 0, s, c;
+    } else if (a.x() == 0.0 && a.y() == 1.0 && a.z() == 0.0) {
+      R << c, 0, s, 0, 1, 0, -s, 0, c;
+    } else if (a.x() == 0.0 && a.y() == 0.0 && a.z() == 1.0) {
+      R << c, -s, 0, s, c, 0, 0, 0, 1;
+    } else {
+      const Scalar k = 1.0 - c;
+      R.noalias() = k * (a * a.transpose());
+      R.diagonal().array() += c;
+      R(0, 1) -= s * a.z(); R(1, 0) += s * a.z();
+      R(0, 2) += s * a.y(); R(2, 0) -= s * a.y();
+      R(1, 2) -= s * a.x(); R(2, 1) += s * a.x();
+    }
+    return R;
   }
   template <class V>
   static Motion motion(const Vector3& axis, const Eigen::MatrixBase<V>& qd) {

@@ -46,16 +46,18 @@ struct Inertia {
     return f;
   }
 
-  /// Column-wise I_O S for a 6×k block (e.g. a joint motion subspace). `in`, `out` may not alias.
-  template <class In, class Out>
-  void mulBlock(const Eigen::MatrixBase<In>& in, const Eigen::MatrixBase<Out>& out_) const {
-    auto& out = const_cast<Eigen::MatrixBase<Out>&>(out_);
+  /// Column-wise I_O S for a 6×k block (e.g. a joint motion subspace).
+  template <class In>
+  Mat<6, In::ColsAtCompileTime> mulBlock(const Eigen::MatrixBase<In>& in) const {
+    Mat<6, In::ColsAtCompileTime> out;
     for (Eigen::Index k = 0; k < in.cols(); ++k) {
       const Vector3 w = in.template block<3, 1>(0, k);
       const Vector3 v = in.template block<3, 1>(3, k);
-      out.template block<3, 1>(0, k) = I * w + h.cross(v);
+      out.template block<3, 1>(0, k).noalias() = I * w;
+      out.template block<3, 1>(0, k) += h.cross(v);
       out.template block<3, 1>(3, k) = m * v - h.cross(w);
     }
+    return out;
   }
 
   /// The 6×6 matrix.
@@ -68,7 +70,7 @@ struct Inertia {
     return M;
   }
 
-  /// Expressed in frame a, given aMb (this inertia in frame b): aX*b I bXa.
+  /// Expressed in frame a, given aMb (this inertia in frame b): aX*b I bXa (Featherstone eq. 2.66).
   /// With h_r = R h: m' = m, h' = h_r + m p, I' = R I Rᵀ - ([p]x[h_r]x + [h_r]x[p]x + m [p]x²).
   Inertia transformed(const SE3& aMb) const {
     Inertia r;

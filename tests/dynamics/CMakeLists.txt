@@ -1,0 +1,5 @@
+spwbc_add_gtest(test_spatial SOURCES test_spatial.cpp LABELS unit)
+spwbc_add_gtest(test_model SOURCES test_model.cpp LABELS unit)
+spwbc_add_gtest(test_kinematics SOURCES test_kinematics.cpp LABELS unit)
+spwbc_add_gtest(test_dynamics SOURCES test_dynamics.cpp LABELS unit)
+spwbc_add_gtest(test_nomalloc_dynamics SOURCES test_nomalloc_dynamics.cpp LABELS nomalloc)

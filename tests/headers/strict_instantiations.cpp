@@ -1,0 +1,39 @@
+// Instantiates the templates of every layer on the reference biped so that the strict flags check
+// (-fno-exceptions -fno-rtti -Wall -Wextra -Werror) sees real code, not just declarations.
+// New layers add their instantiations here.
+#include <random>
+
+#include "spwbc/algorithms.hpp"
+#include "spwbc/model.hpp"
+#include "spwbc/robots/biped.hpp"
+#include "spwbc/spatial.hpp"
+
+namespace {
+using namespace spwbc;
+[[maybe_unused]] double instantiateDynamics() {
+  static const auto model = robots::makeBipedModel();
+  static robots::BipedData data;
+  std::mt19937 rng(1);
+  Vec<39> q, q1;
+  randomConfiguration(model, rng, q);
+  const Vec<34> v = Vec<34>::Constant(0.1), a = Vec<34>::Constant(0.2);
+  Vec<34> dv;
+  integrate(model, q, v, q1);
+  difference(model, q, q1, dv);
+  normalize(model, q1);
+  forwardKinematics(model, data, q, v, a);
+  computeJointJacobians(model, data, q);
+  Mat<6, 34> J;
+  getFrameJacobian(model, data, 6, SE3(), ReferenceFrame::LocalWorldAligned, J);
+  computeBiasAccelerations(model, data, q, v);
+  const Motion b = frameBiasAcceleration(model, data, 6, SE3(), ReferenceFrame::Local);
+  rnea(model, data, q, v, a);
+  nonLinearEffects(model, data, q, v);
+  computeGeneralizedGravity(model, data, q);
+  crba(model, data, q);
+  const Vector3 c = jacobianCenterOfMass(model, data, q);
+  return J.sum() + b.sum() + c.sum() + data.M.sum() + dv.sum();
+}
+}  // namespace
+
+int spwbc_strict_instantiations_marker() { return instantiateDynamics() > 0 ? 1 : 0; }

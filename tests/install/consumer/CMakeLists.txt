@@ -1,0 +1,6 @@
+cmake_minimum_required(VERSION 3.25)
+project(spwbc_consumer LANGUAGES CXX)
+find_package(spwbc 0.1 CONFIG REQUIRED)
+add_executable(consumer main.cpp)
+target_link_libraries(consumer PRIVATE spwbc::spwbc)
+target_compile_options(consumer PRIVATE -fno-exceptions -fno-rtti -Wall -Wextra -Werror)

@@ -5,6 +5,13 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+/// Forces inlining of the small spatial-algebra kernels (they sit in the innermost loops).
+#if defined(__GNUC__) || defined(__clang__)
+#define SPWBC_INLINE inline __attribute__((always_inline))
+#else
+#define SPWBC_INLINE inline
+#endif
+
 namespace spwbc {
 
 using Scalar = double;

@@ -22,13 +22,16 @@ inline void fkPlacement(const Model<Tree>& model, Data<Tree>& data, const Vec<Tr
   if constexpr (J::kind == JointKind::Revolute || J::kind == JointKind::Spherical) {
     // M_J is a pure rotation: skip the translation product, and the rotation product when the
     // placement has none (the common case).
-    const SE3 MJ = J::transform(model.axis[i], q.template segment<J::NQ>(Tree::idx_q[i]));
     const Matrix3& Rp = P.R;
-    if (Rp(0, 0) == 1.0 && Rp(1, 1) == 1.0 && Rp(2, 2) == 1.0 && Rp(0, 1) == 0.0 && Rp(0, 2) == 0.0 &&
-        Rp(1, 2) == 0.0 && Rp(1, 0) == 0.0 && Rp(2, 0) == 0.0 && Rp(2, 1) == 0.0)
-      M.R = MJ.R;
-    else
-      M.R.noalias() = Rp * MJ.R;
+    const bool plain = Rp(0, 0) == 1.0 && Rp(1, 1) == 1.0 && Rp(2, 2) == 1.0 && Rp(0, 1) == 0.0 &&
+                       Rp(0, 2) == 0.0 && Rp(1, 2) == 0.0 && Rp(1, 0) == 0.0 && Rp(2, 0) == 0.0 && Rp(2, 1) == 0.0;
+    if (plain) {
+      J::rotation(model.axis[i], q.template segment<J::NQ>(Tree::idx_q[i]), M.R);
+    } else {
+      Matrix3 RJ;
+      J::rotation(model.axis[i], q.template segment<J::NQ>(Tree::idx_q[i]), RJ);
+      M.R.noalias() = Rp * RJ;
+    }
     M.p = P.p;
   } else if constexpr (J::NQ > 0) {
     M = P * J::transform(model.axis[i], q.template segment<J::NQ>(Tree::idx_q[i]));

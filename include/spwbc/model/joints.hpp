@@ -38,28 +38,37 @@ struct JointRevolute {
 
   template <class Q>
   static SE3 transform(const Vector3& axis, const Eigen::MatrixBase<Q>& q) {
-    return SE3(rotation(axis, q[0]), Vector3::Zero());
+    SE3 M;
+    rotation(axis, q, M.R);
+    return M;
   }
-  /// Rotation by angle t about the unit axis a: R = c I + s [a]x + (1 - c) a aᵀ (Rodrigues), with
-  /// a shortcut for the coordinate axes.
-  static Matrix3 rotation(const Vector3& a, Scalar t) {
+  /// Rotation by angle q about the unit axis a: R = c 1 + s [a]x + (1 - c) a aᵀ (Rodrigues), with
+  /// shortcuts for the coordinate axes.
+  template <class Q>
+  static void rotation(const Vector3& a, const Eigen::MatrixBase<Q>& q, Matrix3& R) {
+    const Scalar t = q[0];
     const Scalar c = std::cos(t), s = std::sin(t);
-    Matrix3 R;
-    if (a.x() == 1.0 && a.y() == 0.0 && a.z() == 0.0) {
-      R << 1, 0, 0, 0, c, -s, 0, s, c;
-    } else if (a.x() == 0.0 && a.y() == 1.0 && a.z() == 0.0) {
-      R << c, 0, s, 0, 1, 0, -s, 0, c;
+    if (a.y() == 0.0 && a.z() == 0.0 && a.x() == 1.0) {
+      R(0, 0) = 1; R(0, 1) = 0; R(0, 2) = 0;
+      R(1, 0) = 0; R(1, 1) = c; R(1, 2) = -s;
+      R(2, 0) = 0; R(2, 1) = s; R(2, 2) = c;
+    } else if (a.x() == 0.0 && a.z() == 0.0 && a.y() == 1.0) {
+      R(0, 0) = c; R(0, 1) = 0; R(0, 2) = s;
+      R(1, 0) = 0; R(1, 1) = 1; R(1, 2) = 0;
+      R(2, 0) = -s; R(2, 1) = 0; R(2, 2) = c;
     } else if (a.x() == 0.0 && a.y() == 0.0 && a.z() == 1.0) {
-      R << c, -s, 0, s, c, 0, 0, 0, 1;
+      R(0, 0) = c; R(0, 1) = -s; R(0, 2) = 0;
+      R(1, 0) = s; R(1, 1) = c; R(1, 2) = 0;
+      R(2, 0) = 0; R(2, 1) = 0; R(2, 2) = 1;
     } else {
       const Scalar k = 1.0 - c;
-      R.noalias() = k * (a * a.transpose());
-      R.diagonal().array() += c;
-      R(0, 1) -= s * a.z(); R(1, 0) += s * a.z();
-      R(0, 2) += s * a.y(); R(2, 0) -= s * a.y();
-      R(1, 2) -= s * a.x(); R(2, 1) += s * a.x();
+      R(0, 0) = c + k * a.x() * a.x();
+      R(1, 1) = c + k * a.y() * a.y();
+      R(2, 2) = c + k * a.z() * a.z();
+      R(0, 1) = k * a.x() * a.y() - s * a.z(); R(1, 0) = k * a.x() * a.y() + s * a.z();
+      R(0, 2) = k * a.x() * a.z() + s * a.y(); R(2, 0) = k * a.x() * a.z() - s * a.y();
+      R(1, 2) = k * a.y() * a.z() - s * a.x(); R(2, 1) = k * a.y() * a.z() + s * a.x();
     }
-    return R;
   }
   template <class V>
   static Motion motion(const Vector3& axis, const Eigen::MatrixBase<V>& qd) {
@@ -109,8 +118,15 @@ struct JointSpherical {
   static constexpr int NQ = 4, NV = 3;
 
   template <class Q>
-  static SE3 transform(const Vector3&, const Eigen::MatrixBase<Q>& q) {
-    return SE3(detail::quatFrom(q).normalized().toRotationMatrix(), Vector3::Zero());
+  static SE3 transform(const Vector3& axis, const Eigen::MatrixBase<Q>& q) {
+    SE3 M;
+    rotation(axis, q, M.R);
+    return M;
+  }
+  /// Rotation matrix of the (normalised) quaternion q = (x, y, z, w).
+  template <class Q>
+  static void rotation(const Vector3&, const Eigen::MatrixBase<Q>& q, Matrix3& R) {
+    R = detail::quatFrom(q).normalized().toRotationMatrix();
   }
   template <class V>
   static Motion motion(const Vector3&, const Eigen::MatrixBase<V>& qd) {

@@ -39,10 +39,14 @@ struct Inertia {
 
   /// Momentum f = I_O v = [I_o w + h × v_lin; m v_lin - h × w].
   Force operator*(const Motion& v) const {
+    const Scalar w0 = v[0], w1 = v[1], w2 = v[2], u0 = v[3], u1 = v[4], u2 = v[5];
     Force f;
-    f.head<3>().noalias() = I * v.head<3>();
-    f.head<3>() += h.cross(v.tail<3>());
-    f.tail<3>() = m * v.tail<3>() - h.cross(v.head<3>());
+    f[0] = I(0, 0) * w0 + I(0, 1) * w1 + I(0, 2) * w2 + (h[1] * u2 - h[2] * u1);
+    f[1] = I(1, 0) * w0 + I(1, 1) * w1 + I(1, 2) * w2 + (h[2] * u0 - h[0] * u2);
+    f[2] = I(2, 0) * w0 + I(2, 1) * w1 + I(2, 2) * w2 + (h[0] * u1 - h[1] * u0);
+    f[3] = m * u0 - (h[1] * w2 - h[2] * w1);
+    f[4] = m * u1 - (h[2] * w0 - h[0] * w2);
+    f[5] = m * u2 - (h[0] * w1 - h[1] * w0);
     return f;
   }
 

@@ -33,19 +33,33 @@ struct SE3 {
     r.tail<3>() += p.cross(r.head<3>());
     return r;
   }
-  /// bXa m: motion from frame a to frame b.
+  /// bXa m: motion from frame a to frame b: [Rᵀ w; Rᵀ (v - p × w)].
   Motion actInvMotion(const Motion& m) const {
+    const Scalar w0 = m[0], w1 = m[1], w2 = m[2];
+    const Scalar t0 = m[3] - (p[1] * w2 - p[2] * w1);
+    const Scalar t1 = m[4] - (p[2] * w0 - p[0] * w2);
+    const Scalar t2 = m[5] - (p[0] * w1 - p[1] * w0);
     Motion r;
-    r.head<3>().noalias() = R.transpose() * m.head<3>();
-    r.tail<3>().noalias() = R.transpose() * (m.tail<3>() - p.cross(m.head<3>()));
+    r[0] = R(0, 0) * w0 + R(1, 0) * w1 + R(2, 0) * w2;
+    r[1] = R(0, 1) * w0 + R(1, 1) * w1 + R(2, 1) * w2;
+    r[2] = R(0, 2) * w0 + R(1, 2) * w1 + R(2, 2) * w2;
+    r[3] = R(0, 0) * t0 + R(1, 0) * t1 + R(2, 0) * t2;
+    r[4] = R(0, 1) * t0 + R(1, 1) * t1 + R(2, 1) * t2;
+    r[5] = R(0, 2) * t0 + R(1, 2) * t1 + R(2, 2) * t2;
     return r;
   }
-  /// aXb* f: force from frame b to frame a.
+  /// aXb* f: force from frame b to frame a: [R n + p × (R f); R f].
   Force actForce(const Force& f) const {
+    const Scalar f0 = R(0, 0) * f[3] + R(0, 1) * f[4] + R(0, 2) * f[5];
+    const Scalar f1 = R(1, 0) * f[3] + R(1, 1) * f[4] + R(1, 2) * f[5];
+    const Scalar f2 = R(2, 0) * f[3] + R(2, 1) * f[4] + R(2, 2) * f[5];
     Force r;
-    r.tail<3>().noalias() = R * f.tail<3>();
-    r.head<3>().noalias() = R * f.head<3>();
-    r.head<3>() += p.cross(r.tail<3>());
+    r[0] = R(0, 0) * f[0] + R(0, 1) * f[1] + R(0, 2) * f[2] + (p[1] * f2 - p[2] * f1);
+    r[1] = R(1, 0) * f[0] + R(1, 1) * f[1] + R(1, 2) * f[2] + (p[2] * f0 - p[0] * f2);
+    r[2] = R(2, 0) * f[0] + R(2, 1) * f[1] + R(2, 2) * f[2] + (p[0] * f1 - p[1] * f0);
+    r[3] = f0;
+    r[4] = f1;
+    r[5] = f2;
     return r;
   }
   /// bXa* f: force from frame a to frame b.

@@ -6,3 +6,6 @@ foreach(src ${SPWBC_EXAMPLE_SOURCES})
   target_link_libraries(${name} PRIVATE spwbc::spwbc)
   target_compile_options(${name} PRIVATE ${SPWBC_WARNINGS})
 endforeach()
+
+# The MuJoCo backend of the hardware interface (INTERFACE target spwbc_sim, only with MuJoCo).
+add_subdirectory(sim)

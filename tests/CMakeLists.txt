@@ -7,7 +7,10 @@ target_include_directories(spwbc_test_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/
 target_link_libraries(spwbc_test_common PUBLIC spwbc::spwbc GTest::gtest GTest::gtest_main)
 target_compile_definitions(spwbc_test_common PUBLIC EIGEN_RUNTIME_NO_MALLOC
   SPWBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SPWBC_BINARY_DIR="${PROJECT_BINARY_DIR}")
-target_compile_options(spwbc_test_common PUBLIC ${SPWBC_WARNINGS})
+# Tests keep Eigen's assertions (bounds checks and the EIGEN_RUNTIME_NO_MALLOC check, which is an
+# eigen_assert) even in Release builds: without -UNDEBUG the no-heap tests could not fail on an
+# Eigen allocation.
+target_compile_options(spwbc_test_common PUBLIC ${SPWBC_WARNINGS} -UNDEBUG)
 
 # spwbc_add_gtest(<name> SOURCES <files...> LABELS <labels...> [LIBS <libs...>])
 function(spwbc_add_gtest name)

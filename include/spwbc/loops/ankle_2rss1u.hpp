@@ -1,0 +1,288 @@
+#pragma once
+/// @file ankle_2rss1u.hpp
+/// The 2RSS-1U parallel ankle (paper Fig. 1-2, Zhou & Tsagarakis 2018): a universal joint
+/// (pitch about the shank y axis, then roll about the pitch body's x axis) carries the foot; two
+/// motors on the shank turn cranks (R) whose tips carry ball joints (S) to rods whose far ends meet
+/// the foot at ball joints (S). In the spanning tree the two far ball joints are cut: two
+/// spherical closures, 6 loop rows.
+///
+///   Ankle2RSS1U<Shank, First>     the six bodies (First .. First+5) hung below body Shank:
+///     First+0 pitch   revolute y  passive  serial     (universal-joint cross)
+///     First+1 roll    revolute x  passive  serial     (foot)
+///     First+2 motor_a revolute    actuated parallel   (crank A)
+///     First+3 rod_a   spherical   passive  parallel   (at crank A's tip; rod along -z of its frame)
+///     First+4 motor_b revolute    actuated parallel
+///     First+5 rod_b   spherical   passive  parallel
+///   closures: SphericalClosure<rod_a, roll>, SphericalClosure<rod_b, roll>
+///     (predecessor = rod, point (0,0,-L) in the rod frame; successor = foot, the attachment point)
+///
+///   Ankle2RSS1UClosedForm          the closed-form IK and 2×2 actuator Jacobian, written from the
+///                                  geometry alone (it does not use the tree or the loop code).
+///   Ankle2RSS1UStandalone          an ankle alone on a fixed shank (7 bodies, nv = 10, NC = 6).
+#include <cmath>
+#include <numbers>
+
+#include "spwbc/loops/mechanism.hpp"
+#include "spwbc/model/model.hpp"
+
+namespace spwbc {
+
+/// Geometry of one 2RSS-1U ankle, assembled (loops closed) at motor angles 0, pitch = roll = 0.
+struct Ankle2RSS1UGeometry {
+  Vector3 ujoint = Vector3(0, 0, -0.38);                                   ///< U-joint centre, shank frame
+  Vector3 crank_pivot[2] = {Vector3(0, 0.035, -0.08), Vector3(0, -0.035, -0.18)};  ///< motor pivots, shank frame
+  Vector3 crank_axis[2] = {Vector3::UnitY(), Vector3::UnitY()};           ///< motor axes, shank frame (unit)
+  Vector3 crank_zero_dir[2] = {-Vector3::UnitX(), -Vector3::UnitX()};     ///< crank direction at angle 0 (⟂ axis)
+  Scalar crank_length[2] = {0.05, 0.05};                                    ///< c_i
+  Scalar rod_length[2] = {0.32, 0.22};                                      ///< L_i (A long, B short)
+  Vector3 foot_attach[2] = {Vector3(-0.05, 0.035, -0.02), Vector3(-0.05, -0.035, -0.02)};  ///< foot frame
+  Scalar pitch_limits[2] = {-50 * std::numbers::pi / 180, 30 * std::numbers::pi / 180};
+  Scalar roll_limits[2] = {-25 * std::numbers::pi / 180, 25 * std::numbers::pi / 180};
+  Scalar motor_limits[2] = {-1.5, 1.5};
+
+  /// Crank tip at motor angle 0 (shank frame).
+  Vector3 crankTip0(int i) const { return crank_pivot[i] + crank_length[i] * crank_zero_dir[i]; }
+  /// Attachment point at pitch = roll = 0 (shank frame).
+  Vector3 attach0(int i) const { return ujoint + foot_attach[i]; }
+  /// Largest | |attach0 - tip0| - L | over the two rods: 0 when the geometry closes at neutral.
+  Scalar assemblyError() const {
+    Scalar e = 0;
+    for (int i = 0; i < 2; ++i) e = std::max(e, std::abs((attach0(i) - crankTip0(i)).norm() - rod_length[i]));
+    return e;
+  }
+};
+
+/// Masses of the ankle's bodies (inertias are simple boxes / slender rods).
+struct Ankle2RSS1UInertias {
+  Scalar cross_mass = 0.1, foot_mass = 1.2, crank_mass = 0.05, rod_mass = 0.05;
+  Vector3 foot_com = Vector3(0.03, 0, -0.04);
+  Vector3 foot_inertia = Vector3(0.001, 0.004, 0.0045);
+};
+
+template <int Shank, int First>
+struct Ankle2RSS1U {
+  static constexpr int shank = Shank;
+  static constexpr int pitch = First, roll = First + 1;
+  static constexpr int motor[2] = {First + 2, First + 4};
+  static constexpr int rod[2] = {First + 3, First + 5};
+  static constexpr int NB = 6;
+
+  using Links = std::tuple<Link<JointRevolute, Shank, Actuation::Passive, Mechanism::Serial>,      // pitch
+                           Link<JointRevolute, First, Actuation::Passive, Mechanism::Serial>,      // roll
+                           Link<JointRevolute, Shank, Actuation::Actuated, Mechanism::Parallel>,   // motor_a
+                           Link<JointSpherical, First + 2, Actuation::Passive, Mechanism::Parallel>,  // rod_a
+                           Link<JointRevolute, Shank, Actuation::Actuated, Mechanism::Parallel>,   // motor_b
+                           Link<JointSpherical, First + 4, Actuation::Passive, Mechanism::Parallel>>; // rod_b
+  using Closures = std::tuple<SphericalClosure<First + 3, First + 1>, SphericalClosure<First + 5, First + 1>>;
+
+  /// Rotation of rod i's joint frame in the crank frame such that the rod's -z axis points from the
+  /// crank tip to the attachment point at the assembly configuration.
+  static Matrix3 rodFrame(const Ankle2RSS1UGeometry& g, int i) {
+    const Vector3 z = -(g.attach0(i) - g.crankTip0(i)).normalized();
+    const Vector3 a = std::abs(z.x()) < 0.9 ? Vector3::UnitX() : Vector3::UnitY();
+    const Vector3 x = (a - a.dot(z) * z).normalized();
+    Matrix3 R;
+    R.col(0) = x;
+    R.col(1) = z.cross(x);
+    R.col(2) = z;
+    return R;  // identity when the rod hangs straight down (the reference biped)
+  }
+
+  /// Joint placements, axes, inertias, limits (and names if given) of the ankle's six bodies.
+  template <class Tree>
+  static void addToModel(Model<Tree>& m, const Ankle2RSS1UGeometry& g, const Ankle2RSS1UInertias& in = {},
+                         const char* const* names = nullptr) {
+    auto box = [](Scalar mass, const Vector3& c, const Vector3& I) {
+      return Inertia::FromMassComInertia(mass, c, I.asDiagonal());
+    };
+    m.jointPlacement[pitch] = SE3(Matrix3::Identity(), g.ujoint);
+    m.axis[pitch] = Vector3::UnitY();
+    m.inertia[pitch] = box(in.cross_mass, Vector3::Zero(), Vector3::Constant(2e-5));
+    m.jointPlacement[roll] = SE3();
+    m.axis[roll] = Vector3::UnitX();
+    m.inertia[roll] = box(in.foot_mass, in.foot_com, in.foot_inertia);
+    auto lim = [&](int body, Scalar lo, Scalar hi, Scalar vel, Scalar eff) {
+      const int iq = Tree::idx_q[std::size_t(body)], iv = Tree::idx_v[std::size_t(body)];
+      m.lowerPositionLimit[iq] = lo;
+      m.upperPositionLimit[iq] = hi;
+      m.velocityLimit[iv] = vel;
+      m.effortLimit[iv] = eff;
+    };
+    lim(pitch, g.pitch_limits[0], g.pitch_limits[1], 15, 0);
+    lim(roll, g.roll_limits[0], g.roll_limits[1], 15, 0);
+    for (int i = 0; i < 2; ++i) {
+      const Scalar c = g.crank_length[i], L = g.rod_length[i];
+      m.jointPlacement[std::size_t(motor[i])] = SE3(Matrix3::Identity(), g.crank_pivot[i]);
+      m.axis[std::size_t(motor[i])] = g.crank_axis[i];
+      m.inertia[std::size_t(motor[i])] = box(in.crank_mass, 0.5 * c * g.crank_zero_dir[i], Vector3(1e-6, 1.2e-5, 1.2e-5));
+      m.jointPlacement[std::size_t(rod[i])] = SE3(rodFrame(g, i), c * g.crank_zero_dir[i]);
+      m.inertia[std::size_t(rod[i])] =
+          box(in.rod_mass, Vector3(0, 0, -0.5 * L), Vector3(in.rod_mass * L * L / 12, in.rod_mass * L * L / 12, 2e-6));
+      lim(motor[i], g.motor_limits[0], g.motor_limits[1], 20, 60);
+      const int iq = Tree::idx_q[std::size_t(rod[i])], iv = Tree::idx_v[std::size_t(rod[i])];
+      m.lowerPositionLimit.template segment<4>(iq).setConstant(-1.0);
+      m.upperPositionLimit.template segment<4>(iq).setConstant(1.0);
+      m.velocityLimit.template segment<3>(iv).setConstant(30);
+      m.effortLimit.template segment<3>(iv).setZero();
+    }
+    if (names) {
+      m.names[pitch] = names[0];
+      m.names[roll] = names[1];
+      m.names[std::size_t(motor[0])] = names[2];
+      m.names[std::size_t(rod[0])] = names[3];
+      m.names[std::size_t(motor[1])] = names[4];
+      m.names[std::size_t(rod[1])] = names[5];
+    }
+  }
+
+  /// Closure frames of the ankle's two loops, stored as loops `first_loop` (rod A) and
+  /// `first_loop + 1` (rod B) of the loop model.
+  template <class LS>
+  static void addToLoopModel(LoopModel<LS>& lm, int first_loop, const Ankle2RSS1UGeometry& g,
+                             const char* name_a = "ankle_rod_a", const char* name_b = "ankle_rod_b") {
+    static_assert(LS::NL >= 2);
+    for (int i = 0; i < 2; ++i) {
+      const std::size_t l = std::size_t(first_loop + i);
+      lm.predPlacement[l] = SE3(Matrix3::Identity(), Vector3(0, 0, -g.rod_length[i]));
+      lm.succPlacement[l] = SE3(Matrix3::Identity(), g.foot_attach[i]);
+      lm.names[l] = i == 0 ? name_a : name_b;
+    }
+  }
+};
+
+/// An ankle alone: a fixed shank (body 0) and the six ankle bodies (1..6); 2 spherical loops.
+struct Ankle2RSS1UStandalone {
+  using Mech = Ankle2RSS1U<0, 1>;
+  using Tree = AppendLinks_t<spwbc::Tree<Link<JointFixed, -1, Actuation::Unactuated>>, Mech::Links>;
+  using Loops = MakeLoopSet_t<Tree, Mech::Closures>;
+  using ModelT = Model<Tree>;
+  using DataT = Data<Tree>;
+  static constexpr const char* names[7] = {"shank", "ankle_pitch", "ankle_roll", "motor_a", "rod_a", "motor_b", "rod_b"};
+
+  static ModelT makeModel(const Ankle2RSS1UGeometry& g, const Ankle2RSS1UInertias& in = {}) {
+    ModelT m;
+    m.names[0] = names[0];
+    m.inertia[0] = Inertia::FromMassComInertia(2.6, Vector3(0, 0, -0.12), Vector3(0.03, 0.03, 0.004).asDiagonal());
+    Mech::addToModel(m, g, in, names + 1);
+    return m;
+  }
+  static LoopModel<Loops> makeLoops(const Ankle2RSS1UGeometry& g) {
+    LoopModel<Loops> lm;
+    Mech::addToLoopModel(lm, 0, g, "rod_a", "rod_b");
+    return lm;
+  }
+  // Coordinate / velocity indices of the standalone tree.
+  static constexpr int q_pitch = 0, q_roll = 1, q_motor[2] = {2, 7}, q_rod[2] = {3, 8};
+  static constexpr int v_pitch = 0, v_roll = 1, v_motor[2] = {2, 6}, v_rod[2] = {3, 7};
+};
+
+/// Closed-form kinematics of a 2RSS-1U ankle (after Zhou & Tsagarakis 2018), from the geometry only.
+///
+/// Foot orientation R(p, r) = Ry(p) Rx(r); attachment point A_i = u + R f_i; crank tip
+/// T_i(θ) = P_i + c_i (cosθ e_i + sinθ w_i) with e_i the zero direction and w_i = axis_i × e_i.
+/// The rod constraint |A_i - T_i(θ_i)|² = L_i² with d = A_i - P_i expands to
+///     a cosθ + b sinθ = k,   a = d·e_i,  b = d·w_i,  k = (|d|² + c_i² - L_i²) / (2 c_i),
+/// so θ_i = atan2(b, a) ± acos(k / √(a² + b²)) (unreachable if |k| > √(a² + b²)); the sign is the
+/// branch that gives θ ≈ 0 at the assembly pose. Differentiating G_i = |A_i - T_i|² - L_i² = 0:
+///     θ̇_i = [ρ_i·∂A_i/∂p, ρ_i·∂A_i/∂r] / (ρ_i·∂T_i/∂θ) · [ṗ; ṙ],   ρ_i = A_i - T_i,
+///     ∂A/∂p = y × (R f),  ∂A/∂r = (Ry x) × (R f),  ∂T/∂θ = c (-sinθ e + cosθ w),
+/// i.e. θ̇ = J [ṗ; ṙ] and, by virtual power with massless rods, τ_serial = Jᵀ τ_motor.
+class Ankle2RSS1UClosedForm {
+ public:
+  using Vec2 = Eigen::Matrix<Scalar, 2, 1>;
+  using Mat2 = Eigen::Matrix<Scalar, 2, 2>;
+
+  explicit Ankle2RSS1UClosedForm(const Ankle2RSS1UGeometry& g) : g_(g) {
+    for (int i = 0; i < 2; ++i) {
+      branch_[i] = 1.0;
+      Scalar tp = 0, tm = 0;
+      const bool okp = solveOne(i, 0, 0, tp);
+      branch_[i] = -1.0;
+      const bool okm = solveOne(i, 0, 0, tm);
+      branch_[i] = (okp && (!okm || std::abs(tp) <= std::abs(tm))) ? 1.0 : -1.0;
+    }
+  }
+
+  /// Foot rotation in the shank frame.
+  static Matrix3 footRotation(Scalar pitch, Scalar roll) {
+    return (Eigen::AngleAxis<Scalar>(pitch, Vector3::UnitY()) * Eigen::AngleAxis<Scalar>(roll, Vector3::UnitX()))
+        .toRotationMatrix();
+  }
+  Vector3 attach(int i, Scalar pitch, Scalar roll) const { return g_.ujoint + footRotation(pitch, roll) * g_.foot_attach[i]; }
+  Vector3 crankTip(int i, Scalar theta) const {
+    const Vector3 e = g_.crank_zero_dir[i], w = g_.crank_axis[i].cross(e);
+    return g_.crank_pivot[i] + g_.crank_length[i] * (std::cos(theta) * e + std::sin(theta) * w);
+  }
+
+  /// Motor angles for a foot pitch / roll; false if a rod cannot reach (θ left unchanged then).
+  bool motorAngles(Scalar pitch, Scalar roll, Vec2& theta) const {
+    Vec2 t;
+    for (int i = 0; i < 2; ++i)
+      if (!solveOne(i, pitch, roll, t[i])) return false;
+    theta = t;
+    return true;
+  }
+
+  /// Actuator Jacobian θ̇ = J [ṗ; ṙ] at (pitch, roll) with motor angles θ (from motorAngles).
+  /// Returns false at a transmission singularity (a crank tip moving perpendicular to its rod).
+  bool jacobian(Scalar pitch, Scalar roll, const Vec2& theta, Mat2& J) const {
+    const Matrix3 Ry = Eigen::AngleAxis<Scalar>(pitch, Vector3::UnitY()).toRotationMatrix();
+    const Matrix3 R = footRotation(pitch, roll);
+    for (int i = 0; i < 2; ++i) {
+      const Vector3 Rf = R * g_.foot_attach[i];
+      const Vector3 rho = g_.ujoint + Rf - crankTip(i, theta[i]);
+      const Vector3 e = g_.crank_zero_dir[i], w = g_.crank_axis[i].cross(e);
+      const Vector3 dT = g_.crank_length[i] * (-std::sin(theta[i]) * e + std::cos(theta[i]) * w);
+      const Scalar den = rho.dot(dT);
+      if (std::abs(den) < 1e-9 * rho.norm() * g_.crank_length[i]) return false;
+      J(i, 0) = rho.dot(Vector3::UnitY().cross(Rf)) / den;
+      J(i, 1) = rho.dot((Ry * Vector3::UnitX()).cross(Rf)) / den;
+    }
+    return true;
+  }
+
+  /// Motor rates from pitch / roll rates.
+  bool motorRates(Scalar pitch, Scalar roll, const Vec2& theta, const Vec2& serial_rates, Vec2& rates) const {
+    Mat2 J;
+    if (!jacobian(pitch, roll, theta, J)) return false;
+    rates = J * serial_rates;
+    return true;
+  }
+  /// Serial (pitch, roll) torques produced by motor torques: τ_serial = Jᵀ τ_motor.
+  bool serialTorques(Scalar pitch, Scalar roll, const Vec2& theta, const Vec2& tau_motor, Vec2& tau_serial) const {
+    Mat2 J;
+    if (!jacobian(pitch, roll, theta, J)) return false;
+    tau_serial = J.transpose() * tau_motor;
+    return true;
+  }
+  /// Motor torques that produce serial torques: τ_motor = J⁻ᵀ τ_serial.
+  bool motorTorques(Scalar pitch, Scalar roll, const Vec2& theta, const Vec2& tau_serial, Vec2& tau_motor) const {
+    Mat2 J;
+    if (!jacobian(pitch, roll, theta, J)) return false;
+    const Scalar det = J.determinant();
+    if (std::abs(det) < 1e-12) return false;
+    tau_motor = J.transpose().inverse() * tau_serial;
+    return true;
+  }
+  const Ankle2RSS1UGeometry& geometry() const { return g_; }
+
+ private:
+  bool solveOne(int i, Scalar pitch, Scalar roll, Scalar& theta) const {
+    const Vector3 d = attach(i, pitch, roll) - g_.crank_pivot[i];
+    const Vector3 e = g_.crank_zero_dir[i], w = g_.crank_axis[i].cross(e);
+    const Scalar c = g_.crank_length[i], L = g_.rod_length[i];
+    const Scalar a = d.dot(e), b = d.dot(w);
+    const Scalar k = (d.squaredNorm() + c * c - L * L) / (2 * c);
+    const Scalar rho = std::hypot(a, b);
+    if (!(rho > 0) || std::abs(k) > rho) return false;
+    Scalar t = std::atan2(b, a) + branch_[i] * std::acos(k / rho);
+    if (t > std::numbers::pi) t -= 2 * std::numbers::pi;
+    if (t <= -std::numbers::pi) t += 2 * std::numbers::pi;
+    theta = t;
+    return true;
+  }
+  Ankle2RSS1UGeometry g_;
+  Scalar branch_[2] = {1.0, 1.0};
+};
+
+}  // namespace spwbc

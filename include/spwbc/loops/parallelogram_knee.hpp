@@ -1,0 +1,117 @@
+#pragma once
+/// @file parallelogram_knee.hpp
+/// The parallelogram knee (loop L_1 of the paper's Fig. 2, [25]): a motor on the thigh at M turns
+/// a crank M→C of length r; a coupler C→S of length |M - K| drives an arm K→S of the same length r
+/// on the shank, which turns about the knee axis K. All four axes are parallel (y). With
+/// MC ∥ KS and CS ∥ MK the four-bar is a parallelogram, so
+///     knee angle = motor angle,   coupler angle (relative to the crank) = -motor angle,
+/// a unit transmission: q̇_knee = q̇_motor and τ_knee = τ_motor. It is singular only when the crank
+/// is collinear with MK (change point); choose crank_zero_dir so the knee range avoids it.
+///
+///   ParallelogramKnee<Thigh, First>  bodies First .. First+2 below body Thigh:
+///     First+0 knee     revolute y  passive  serial    (shank)
+///     First+1 motor    revolute y  actuated parallel  (crank)
+///     First+2 coupler  revolute y  passive  parallel
+///   closure: RevoluteClosure<coupler, knee> (hinge axis y, 5 rows; the loop is planar, so only
+///   2 of the 5 rows are independent: LoopModel::rank_forward = rank_inverse = 2).
+///
+/// How the reference biped collapses it (robots/biped.hpp): because the transmission is the
+/// identity at every angle, the loop adds no kinematic coupling: the biped models the knee as one
+/// actuated serial revolute joint (body `knee`) whose motor torque is the knee torque, and lumps
+/// the crank and coupler masses (tens of grams) into the thigh and shank. The full loop is kept
+/// here to verify that equivalence (tests/loops) and for robots whose knee linkage is not a
+/// parallelogram.
+#include <cmath>
+
+#include "spwbc/loops/mechanism.hpp"
+#include "spwbc/model/model.hpp"
+
+namespace spwbc {
+
+struct ParallelogramKneeGeometry {
+  Vector3 knee_center = Vector3(0, 0, -0.40);   ///< K, thigh frame
+  Vector3 motor_pivot = Vector3(0, 0, -0.32);   ///< M, thigh frame (ground link M - K)
+  Scalar crank_length = 0.05;                   ///< r (crank and shank arm)
+  /// Crank and shank-arm direction at angle 0 (⟂ y). 0.42 rad from MK: the knee range [0, 2.3]
+  /// keeps ≥ 0.42 rad from both change points.
+  Vector3 crank_zero_dir = Vector3(std::sin(0.42), 0, std::cos(0.42));
+  Scalar knee_limits[2] = {0.0, 2.3};
+};
+
+template <int Thigh, int First>
+struct ParallelogramKnee {
+  static constexpr int thigh = Thigh, knee = First, motor = First + 1, coupler = First + 2;
+  using Links = std::tuple<Link<JointRevolute, Thigh, Actuation::Passive, Mechanism::Serial>,
+                           Link<JointRevolute, Thigh, Actuation::Actuated, Mechanism::Parallel>,
+                           Link<JointRevolute, First + 1, Actuation::Passive, Mechanism::Parallel>>;
+  using Closures = std::tuple<RevoluteClosure<First + 2, First>>;
+
+  /// Closure frame rotation: its z (the hinge axis) along y.
+  static Matrix3 hingeFrame() {
+    Matrix3 R;
+    R.col(0) = Vector3::UnitX();
+    R.col(1) = -Vector3::UnitZ();
+    R.col(2) = Vector3::UnitY();
+    return R;
+  }
+
+  template <class Tree>
+  static void addToModel(Model<Tree>& m, const ParallelogramKneeGeometry& g, Scalar shank_mass = 2.6,
+                         Scalar link_mass = 0.03) {
+    const Vector3 Y = Vector3::UnitY();
+    const Scalar r = g.crank_length;
+    const Vector3 ground = g.knee_center - g.motor_pivot;  // coupler vector C → S
+    m.jointPlacement[knee] = SE3(Matrix3::Identity(), g.knee_center);
+    m.axis[knee] = Y;
+    m.inertia[knee] = Inertia::FromMassComInertia(shank_mass, Vector3(0, 0, -0.12), Vector3(0.03, 0.03, 0.004).asDiagonal());
+    m.jointPlacement[motor] = SE3(Matrix3::Identity(), g.motor_pivot);
+    m.axis[motor] = Y;
+    m.inertia[motor] = Inertia::FromMassComInertia(link_mass, 0.5 * r * g.crank_zero_dir, Vector3::Constant(1e-6).asDiagonal());
+    m.jointPlacement[coupler] = SE3(Matrix3::Identity(), r * g.crank_zero_dir);
+    m.axis[coupler] = Y;
+    m.inertia[coupler] = Inertia::FromMassComInertia(link_mass, 0.5 * ground, Vector3::Constant(1e-6).asDiagonal());
+    auto lim = [&](int body, Scalar lo, Scalar hi, Scalar eff) {
+      const int iq = Tree::idx_q[std::size_t(body)], iv = Tree::idx_v[std::size_t(body)];
+      m.lowerPositionLimit[iq] = lo;
+      m.upperPositionLimit[iq] = hi;
+      m.velocityLimit[iv] = 15;
+      m.effortLimit[iv] = eff;
+    };
+    lim(knee, g.knee_limits[0], g.knee_limits[1], 0);
+    lim(motor, g.knee_limits[0] - 0.1, g.knee_limits[1] + 0.1, 200);
+    lim(coupler, -g.knee_limits[1] - 0.1, -g.knee_limits[0] + 0.1, 0);
+  }
+
+  template <class LS>
+  static void addToLoopModel(LoopModel<LS>& lm, int loop, const ParallelogramKneeGeometry& g,
+                             const char* name = "knee_parallelogram") {
+    const std::size_t l = std::size_t(loop);
+    lm.predPlacement[l] = SE3(hingeFrame(), g.knee_center - g.motor_pivot);    // coupler end S
+    lm.succPlacement[l] = SE3(hingeFrame(), g.crank_length * g.crank_zero_dir);  // shank arm end S
+    lm.names[l] = name;
+  }
+};
+
+/// A parallelogram knee alone on a fixed thigh (body 0): bodies knee 1, motor 2, coupler 3.
+struct ParallelogramKneeStandalone {
+  using Mech = ParallelogramKnee<0, 1>;
+  using Tree = AppendLinks_t<spwbc::Tree<Link<JointFixed, -1, Actuation::Unactuated>>, Mech::Links>;
+  using Loops = MakeLoopSet_t<Tree, Mech::Closures>;
+  static Model<Tree> makeModel(const ParallelogramKneeGeometry& g) {
+    Model<Tree> m;
+    m.names[0] = "thigh";
+    m.names[1] = "knee";
+    m.names[2] = "knee_motor";
+    m.names[3] = "knee_coupler";
+    m.inertia[0] = Inertia::FromMassComInertia(4.5, Vector3(0, 0, -0.15), Vector3(0.06, 0.06, 0.008).asDiagonal());
+    Mech::addToModel(m, g);
+    return m;
+  }
+  static LoopModel<Loops> makeLoops(const ParallelogramKneeGeometry& g) {
+    LoopModel<Loops> lm;
+    Mech::addToLoopModel(lm, 0, g);
+    return lm;
+  }
+};
+
+}  // namespace spwbc

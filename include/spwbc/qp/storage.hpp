@@ -1,0 +1,40 @@
+#pragma once
+// Storage types of the QP layer. `Dyn == false` (the default everywhere) gives fixed-size Eigen
+// matrices whose sizes are the template parameters: no heap, ever. `Dyn == true` gives
+// Eigen::MatrixXd / VectorXd of the same sizes, allocated once in the constructor; it exists to
+// measure the fixed-vs-dynamic ratio with the very same algorithm (benchmarks/bench_qp.cpp).
+// All algorithms work on runtime-sized blocks of these full-capacity objects, so neither
+// variant resizes (and hence allocates) inside solve().
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <limits>
+#include <type_traits>
+
+namespace spwbc::qp {
+
+template <int R, int C, bool Dyn>
+using Mat = std::conditional_t<Dyn, Eigen::MatrixXd, Eigen::Matrix<double, R, C>>;
+template <int R, bool Dyn>
+using Vec = std::conditional_t<Dyn, Eigen::VectorXd, Eigen::Matrix<double, R, 1>>;
+
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
+
+namespace detail {
+/// Allocates a dynamic object to its capacity (no-op for fixed-size objects).
+template <class M>
+void allocate(M& m, Eigen::Index rows, Eigen::Index cols) {
+  if constexpr (M::RowsAtCompileTime == Eigen::Dynamic || M::ColsAtCompileTime == Eigen::Dynamic) {
+    m.resize(rows, cols);
+  }
+}
+template <class V>
+void allocate(V& v, Eigen::Index size) {
+  if constexpr (V::SizeAtCompileTime == Eigen::Dynamic) v.resize(size);
+}
+}  // namespace detail
+
+/// Side of an inequality row or a variable bound in a working set.
+enum class Side : std::int8_t { Inactive = 0, Lower = 1, Upper = -1 };
+
+}  // namespace spwbc::qp

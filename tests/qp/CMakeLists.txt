@@ -1,0 +1,3 @@
+spwbc_add_gtest(test_dense_qp SOURCES test_dense_qp.cpp LABELS unit)
+spwbc_add_gtest(test_hqp SOURCES test_hqp.cpp LABELS unit)
+spwbc_add_gtest(test_qp_nomalloc SOURCES test_qp_nomalloc.cpp LABELS nomalloc)

@@ -24,3 +24,9 @@ if(SPWBC_BUILD_TESTS)
             -P ${CMAKE_CURRENT_SOURCE_DIR}/check_generated.cmake)
   set_tests_properties(biped_mjcf_up_to_date PROPERTIES LABELS "unit")
 endif()
+
+# Offline re-solve of a recorded HQP tick (tools/hqp_replay.hpp) with the reference eq. 11 solver.
+add_executable(spwbc_hqp_replay hqp_replay.cpp)
+target_include_directories(spwbc_hqp_replay PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/qp)
+target_link_libraries(spwbc_hqp_replay PRIVATE spwbc::spwbc)
+target_compile_options(spwbc_hqp_replay PRIVATE ${SPWBC_WARNINGS})

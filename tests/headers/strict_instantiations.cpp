@@ -7,6 +7,8 @@
 #include "spwbc/model.hpp"
 #include "spwbc/robots/biped.hpp"
 #include "spwbc/spatial.hpp"
+#include "spwbc/robots/biped_stance.hpp"
+#include "spwbc/robots/biped_wbc.hpp"
 
 namespace {
 using namespace spwbc;
@@ -34,6 +36,15 @@ using namespace spwbc;
   const Vector3 c = jacobianCenterOfMass(model, data, q);
   return J.sum() + b.sum() + c.sum() + data.M.sum() + dv.sum();
 }
+[[maybe_unused]] double instantiateController() {
+  // the RD-WBC task stack and HQP of one phase (one instantiation keeps this test's compile short;
+  // tests/wbc builds all twelve)
+  static wbc::PhaseProblem<robots::BipedTree, robots::BipedLoops::NC, wbc::ContactPhase::DS, wbc::Formulation::RD> pb;
+  static wbc::WbcKinematics<34, 12> kin;
+  const Vec<12> lim = Vec<12>::Constant(100);
+  pb.solve(kin, wbc::WbcReferences{}, wbc::WbcSettings{}, -lim, lim, 0.6);
+  return pb.tau.sum();
+}
 }  // namespace
 
-int spwbc_strict_instantiations_marker() { return instantiateDynamics() > 0 ? 1 : 0; }
+int spwbc_strict_instantiations_marker() { return instantiateDynamics() + instantiateController() > 0 ? 1 : 0; }

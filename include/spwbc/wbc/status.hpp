@@ -1,0 +1,27 @@
+#pragma once
+/// @file status.hpp
+/// Outcome of one controller tick.
+#include <cstdint>
+
+namespace spwbc::wbc {
+
+enum class WbcStatus : std::uint8_t {
+  Ok,               ///< the HQP solved every level; torques are the solution's (eq. 16)
+  NonFiniteInput,   ///< NaN/Inf in the state or the references: fallback torques
+  QpFailed,         ///< the HQP returned a failure status at some level: fallback torques
+  NonFiniteOutput,  ///< the solution produced non-finite torques (should not happen): fallback
+  MappingFailed,    ///< DMC only: the ankle Jacobian was singular: fallback torques
+};
+
+constexpr const char* to_string(WbcStatus s) {
+  switch (s) {
+    case WbcStatus::Ok: return "ok";
+    case WbcStatus::NonFiniteInput: return "non-finite-input";
+    case WbcStatus::QpFailed: return "qp-failed";
+    case WbcStatus::NonFiniteOutput: return "non-finite-output";
+    case WbcStatus::MappingFailed: return "mapping-failed";
+  }
+  return "unknown";
+}
+
+}  // namespace spwbc::wbc

@@ -1,0 +1,10 @@
+# One binary (the controllers are expensive to compile), registered per label.
+add_executable(test_wbc test_wbc.cpp test_wbc_nomalloc.cpp test_wbc_replay.cpp test_torque_conversion.cpp)
+target_link_libraries(test_wbc PRIVATE spwbc_test_common)
+target_include_directories(test_wbc PRIVATE ${PROJECT_SOURCE_DIR}/tools ${PROJECT_SOURCE_DIR}/tests/qp)
+add_test(NAME test_wbc COMMAND test_wbc --gtest_filter=-NoMalloc.*)
+set_tests_properties(test_wbc PROPERTIES LABELS unit TIMEOUT 900)
+add_test(NAME test_wbc_nomalloc COMMAND test_wbc --gtest_filter=NoMalloc.*)
+set_tests_properties(test_wbc_nomalloc PROPERTIES LABELS nomalloc TIMEOUT 900)
+add_test(NAME hqp_replay_tool COMMAND spwbc_hqp_replay ${CMAKE_CURRENT_BINARY_DIR}/replay_rd_ds.txt)
+set_tests_properties(hqp_replay_tool PROPERTIES LABELS unit DEPENDS test_wbc)

@@ -41,11 +41,10 @@ TEST(Replay, WriteReadAndResolveOneTick) {
   EXPECT_LT(d, 1e-6);
 }
 
-// DISABLED until the HQP fix lands: the fast HQP (cold start) violates the friction bounds on this
-// recorded case (4.3 N below 0), while the reference solver does not; see the closing note.
-TEST(Replay, DISABLED_RecordedBoundViolationRegression) {
-  // A field case (FD, double support, random state) where the HQP once returned friction-pyramid
-  // coefficients below their lower bound 0 with status Optimal. Re-solved here with the fixed-size
+TEST(Replay, RecordedBoundViolationRegression) {
+  // A recorded tick (FD, double support, random state) where the HQP once returned friction-pyramid
+  // coefficients 4.3 below their lower bound 0 with status Optimal (roundoff at z = 0 let a
+  // dependent bound row look infeasible at level 2; fixed in hqp.hpp by widening the shifted bounds). Re-solved here with the fixed-size
   // HQP of the FD-DS controller, cold and warm.
   tools::ReplayProblem p;
   ASSERT_TRUE(tools::readReplay((std::string(SPWBC_SOURCE_DIR) + "/tests/wbc/data_hqp_bound_violation.txt").c_str(), p));

@@ -18,7 +18,9 @@
 // Variable bounds (lb, ub) are hard, not slacked: they must hold at every level (they are the
 // "simple bounds" of the friction coefficients; use rows of D for soft bounds).
 // Levels >= 1 always have the feasible point z = 0, so only level 0 can be infeasible, and only
-// through lb/ub (which are checked to be consistent), hence the HQP always has a solution.
+// through lb/ub (which are checked to be consistent), hence the HQP always has a solution. The
+// shifted bounds of the hard rows are widened to include 0 where roundoff (or the feasibility
+// tolerance of the level above) would put z = 0 marginally outside them.
 //
 // Usage:   static Hqp<62, Level<18, 24>, Level<6, 0>, Level<20, 0>> hqp;   // make it static/member
 //          hqp.level<0>().A = ...; .b, .D, .lo, .hi;  hqp.lb / hqp.ub;  hqp.solve();
@@ -26,6 +28,10 @@
 // solve() warm-starts every level QP from that level's working set of the previous call (rows
 // are identified by level and row index, so the WBC's fixed row layout maps 1:1); reset() or
 // solve(false) forgets them. All-zero rows (padding) are allowed anywhere. No heap in solve().
+//
+// Compile time: Hqp<NV, Level...> and HqpLevel only own fixed-size storage; the algorithm is
+// the size-independent detail::HqpCore (on Eigen::Map views, driving detail::DenseQpCore), so
+// each additional distinct HQP size costs almost nothing to compile.
 #include <spwbc/qp/dense_qp.hpp>
 #include <spwbc/qp/status.hpp>
 #include <spwbc/qp/storage.hpp>
@@ -35,6 +41,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <tuple>
 #include <utility>
 
@@ -47,22 +54,26 @@ struct Level {
   static constexpr int kIneq = NI;
 };
 
+/// Per-level results of the last solve() (base of HqpLevel).
+struct HqpLevelResults {
+  QpStatus status = QpStatus::NotSolved;
+  int iterations = 0;      ///< active-set changes of this level's QP
+  int rank = 0;            ///< rank of A_i N_{i-1} (not computed for the last level)
+  int nullspace_dim = 0;   ///< dim N_i after this level
+  int num_variables = 0;   ///< dim N_{i-1}: size of z at this level
+};
+
 /// Data of one priority level; the caller fills A, b, D, lo, hi (zero rows allowed).
 template <int NV, int NE, int NI, bool Dyn>
-struct HqpLevel {
+struct HqpLevel : HqpLevelResults {
   static constexpr int kEq = NE;
   static constexpr int kIneq = NI;
   Mat<NE, NV, Dyn> A;
   Vec<NE, Dyn> b;
   Mat<NI, NV, Dyn> D;
   Vec<NI, Dyn> lo, hi;
-  // ---- results of the last solve()
+  // ---- results of the last solve() (plus those of HqpLevelResults)
   Vec<NI, Dyn> slack;  ///< r_i*: lo <= D xi + r <= hi at the final xi (eq. 11)
-  QpStatus status = QpStatus::NotSolved;
-  int iterations = 0;      ///< active-set changes of this level's QP
-  int rank = 0;            ///< rank of A_i N_{i-1} (not computed for the last level)
-  int nullspace_dim = 0;   ///< dim N_i after this level
-  int num_variables = 0;   ///< dim N_{i-1}: size of z at this level
 
   HqpLevel() {
     detail::allocate(A, NE, NV);
@@ -71,12 +82,12 @@ struct HqpLevel {
     detail::allocate(lo, NI);
     detail::allocate(hi, NI);
     detail::allocate(slack, NI);
-    A.setZero();
-    b.setZero();
-    D.setZero();
-    lo.setConstant(-kInf);
-    hi.setConstant(kInf);
-    slack.setZero();
+    detail::fillValue(A, 0.0);
+    detail::fillValue(b, 0.0);
+    detail::fillValue(D, 0.0);
+    detail::fillValue(lo, -kInf);
+    detail::fillValue(hi, kInf);
+    detail::fillValue(slack, 0.0);
   }
 };
 
@@ -86,6 +97,311 @@ struct HqpSettings {
   double zero_row_tol = 1e-10;   ///< projected row D_j Z counts as zero below tol * ||D_j row||
   QpSettings qp;                 ///< settings of every level QP
 };
+
+namespace detail {
+
+/// Views of one level's data and results.
+struct HqpLevelView {
+  MatView A, D;
+  double *b = nullptr, *lo = nullptr, *hi = nullptr, *slack = nullptr;
+  int me = 0, mi = 0, row_offset = 0;
+  HqpLevelResults* res = nullptr;
+};
+
+/// Eq. 11 level by level on views of an Hqp's storage. Not a user type.
+class HqpCore {
+ public:
+  int nv = 0, num_levels = 0, sum_ineq = 0;
+  double *lb = nullptr, *ub = nullptr, *xi = nullptr;
+  MatView Z, B, qr;
+  double *c = nullptr, *tau = nullptr, *work = nullptr, *dv = nullptr;
+  Side* ws = nullptr;  ///< num_levels x (sum_ineq + nv), row-major by level
+  int* row_id = nullptr;
+  const HqpLevelView* levels = nullptr;
+  DenseQpCore* qp = nullptr;
+  const HqpSettings* settings = nullptr;
+
+  int k_ = 0;
+  bool z_identity_ = true;
+  QpStatus status_ = QpStatus::NotSolved;
+  int failed_level_ = -1;
+  int total_iterations_ = 0;
+
+  void reset() { std::fill_n(ws, num_levels * (sum_ineq + nv), Side::Inactive); }
+
+  QpStatus solve(bool warm_start) {
+    status_ = QpStatus::Optimal;
+    failed_level_ = -1;
+    total_iterations_ = 0;
+    std::fill_n(xi, nv, 0.0);
+    for (int j = 0; j < nv; ++j) {
+      if (std::isnan(lb[j]) || std::isnan(ub[j])) return finish(QpStatus::NonFiniteInput, 0);
+    }
+    for (int j = 0; j < nv; ++j) {
+      if (lb[j] > ub[j] || lb[j] == kInf || ub[j] == -kInf) return finish(QpStatus::InvalidBounds, 0);
+    }
+    k_ = nv;
+    z_identity_ = true;
+    for (int i = 0; i < num_levels; ++i) {
+      if (!solveLevel(i, warm_start)) break;
+    }
+    return status_;
+  }
+
+ private:
+  QpStatus finish(QpStatus s, int lvl) {
+    if (status_ == QpStatus::Optimal) {
+      status_ = s;
+      failed_level_ = lvl;
+    }
+    return status_;
+  }
+  Side* levelWs(int i) const { return ws + static_cast<std::ptrdiff_t>(i) * (sum_ineq + nv); }
+
+  // Appends the rows of level j (< current) as hard rows with frozen slacks r_j* (eq. 11),
+  // skipping rows that are constant on the current null space (their value is fixed and feasible).
+  void appendHardRowsCompact(const HqpLevelView& lv, int k, int& row) {
+    const int mi = lv.mi;
+    if (mi == 0) return;
+    MatMap Cm = qp->C.map();
+    const MatMap Dm = lv.D.map(), Zm = Z.map();
+    const VecMap xv = vmap(xi, nv);
+    VecMap dvv = vmap(dv, mi);
+    const int first = row;
+    if (z_identity_) {
+      Cm.block(first, 0, mi, k) = Dm;
+    } else {
+      Cm.block(first, 0, mi, k).noalias() = Dm * Zm.leftCols(k);
+    }
+    dvv.noalias() = Dm * xv;
+    for (int t = 0; t < mi; ++t) {
+      const double full = Dm.row(t).norm();
+      const int src = first + t;
+      const double proj = Cm.row(src).head(k).norm();
+      if (!(full > 0.0) || !(proj > settings->zero_row_tol * full)) continue;  // constant row
+      if (row != src) Cm.row(row).head(k) = Cm.row(src).head(k);
+      const double shift = lv.slack[t] + dv[t];
+      // z = 0 satisfies the row exactly in exact arithmetic; keep it feasible under roundoff
+      // (otherwise a dependent, slightly violated row could be reported as Infeasible).
+      qp->lo[row] = std::fmin(lv.lo[t] - shift, 0.0);
+      qp->hi[row] = std::fmax(lv.hi[t] - shift, 0.0);
+      row_id[row] = lv.row_offset + t;
+      ++row;
+    }
+  }
+
+  bool solveLevel(int I, bool warm) {
+    const HqpLevelView& lv = levels[I];
+    HqpLevelResults& res = *lv.res;
+    const int me = lv.me, mi = lv.mi;
+    const int k = k_;
+    const MatMap Am = lv.A.map(), Dm = lv.D.map(), Zm = Z.map();
+    MatMap Bm = B.map();
+    VecMap xv = vmap(xi, nv);
+    res.num_variables = k;
+    res.iterations = 0;
+    res.rank = 0;
+    bool finite = Am.allFinite() && vmap(lv.b, me).allFinite() && Dm.allFinite();
+    for (int t = 0; t < mi && finite; ++t) finite = !std::isnan(lv.lo[t]) && !std::isnan(lv.hi[t]);
+    if (!finite) {
+      res.status = QpStatus::NonFiniteInput;
+      finish(res.status, I);
+      return false;
+    }
+    for (int t = 0; t < mi; ++t) {
+      if (lv.lo[t] > lv.hi[t] || lv.lo[t] == kInf || lv.hi[t] == -kInf) {
+        res.status = QpStatus::InvalidBounds;
+        finish(res.status, I);
+        return false;
+      }
+    }
+    // B = A_i Z, c = b_i - A_i xi*  (eq. 11 objective in z)
+    if (me > 0) {
+      if (z_identity_) {
+        Bm.topRows(me) = Am;
+      } else {
+        Bm.topLeftCorner(me, k).noalias() = Am * Zm.leftCols(k);
+      }
+      VecMap cv = vmap(c, me);
+      cv = vmap(lv.b, me);
+      cv.noalias() -= Am * xv;
+    }
+    const int nq = k + mi;
+    if (nq > 0) {
+      DenseQpCore& q = *qp;
+      MatMap Hm = q.H.map(), Cm = q.C.map();
+      VecMap g = vmap(q.g, nq);
+      q.setDimensions(nq, 0, q.cap_i);
+      // Hessian [B^T B + eps I, 0; 0, I], gradient [-B^T c; 0]
+      if (me > 0) {
+        Hm.topLeftCorner(k, k).noalias() = Bm.topLeftCorner(me, k).transpose() * Bm.topLeftCorner(me, k);
+        g.head(k).noalias() = -Bm.topLeftCorner(me, k).transpose() * vmap(c, me);
+      } else {
+        Hm.topLeftCorner(k, k).setZero();
+        g.head(k).setZero();
+      }
+      Hm.topLeftCorner(k, k).diagonal().array() += settings->regularization;
+      if (mi > 0) {
+        Hm.block(k, 0, mi, k).setZero();
+        Hm.block(0, k, k, mi).setZero();
+        Hm.block(k, k, mi, mi).setIdentity();
+        g.segment(k, mi).setZero();
+      }
+      // Rows: hard rows of higher levels, then bounds (levels with Z != I), then own soft rows.
+      int row = 0;
+      for (int j = 0; j < I; ++j) appendHardRowsCompact(levels[j], k, row);
+      std::fill_n(q.lb, nq, -kInf);
+      std::fill_n(q.ub, nq, kInf);
+      if (z_identity_) {
+        std::copy_n(lb, nv, q.lb);
+        std::copy_n(ub, nv, q.ub);
+      } else {
+        for (int v = 0; v < nv; ++v) {
+          if (lb[v] == -kInf && ub[v] == kInf) continue;
+          if (!(Zm.row(v).head(k).norm() > settings->zero_row_tol)) continue;  // fixed by equalities
+          Cm.row(row).head(k) = Zm.row(v).head(k);
+          q.lo[row] = std::fmin(lb[v] - xi[v], 0.0);  // z = 0 stays feasible (see above)
+          q.hi[row] = std::fmax(ub[v] - xi[v], 0.0);
+          row_id[row] = sum_ineq + v;
+          ++row;
+        }
+      }
+      const int hard_rows = row;
+      if (mi > 0) {
+        if (z_identity_) {
+          Cm.block(row, 0, mi, k) = Dm;
+        } else {
+          Cm.block(row, 0, mi, k).noalias() = Dm * Zm.leftCols(k);
+        }
+        VecMap dvv = vmap(dv, mi);
+        dvv.noalias() = Dm * xv;
+        for (int t = 0; t < mi; ++t) {
+          q.lo[row + t] = lv.lo[t] - dv[t];
+          q.hi[row + t] = lv.hi[t] - dv[t];
+          row_id[row + t] = lv.row_offset + t;
+        }
+        row += mi;
+        if (hard_rows > 0) Cm.block(0, k, hard_rows, mi).setZero();
+        Cm.block(hard_rows, k, mi, mi).setIdentity();
+      }
+      q.setDimensions(nq, 0, row);
+      q.setIdentityTail(mi);
+
+      QpStatus st;
+      Side* mine = levelWs(I);
+      if (warm) {
+        std::fill_n(q.warm_ineq, q.cap_i, Side::Inactive);
+        std::fill_n(q.warm_bound, q.cap_n, Side::Inactive);
+        for (int r = 0; r < row; ++r) q.warm_ineq[r] = mine[row_id[r]];
+        if (z_identity_) {
+          for (int v = 0; v < nv; ++v) q.warm_bound[v] = mine[sum_ineq + v];
+        }
+        st = q.solve(true);
+      } else {
+        st = q.solve(false);
+      }
+      // Remember the working set keyed by (level, row) / bound index.
+      std::fill_n(mine, sum_ineq + nv, Side::Inactive);
+      for (int r = 0; r < row; ++r) mine[row_id[r]] = q.ws_ineq[r];
+      if (z_identity_) {
+        for (int v = 0; v < nv; ++v) mine[sum_ineq + v] = q.ws_bound[v];
+      }
+      res.status = st;
+      res.iterations = q.iterations_;
+      total_iterations_ += q.iterations_;
+      if (st != QpStatus::Optimal) {
+        finish(st, I);
+        return false;
+      }
+      // xi* += Z z
+      if (k > 0) {
+        if (z_identity_) {
+          xv += vmap(q.x, nv);
+        } else {
+          xv.noalias() += Zm.leftCols(k) * vmap(q.x, k);
+        }
+      }
+    } else {
+      res.status = QpStatus::Optimal;
+    }
+    // Slacks at the final point: r = proj_[lo,hi](D xi) - D xi (the QP's r, computed exactly).
+    if (mi > 0) {
+      VecMap dvv = vmap(dv, mi);
+      dvv.noalias() = Dm * xv;
+      for (int t = 0; t < mi; ++t) {
+        const double v = dv[t];
+        lv.slack[t] = std::clamp(v, lv.lo[t], lv.hi[t]) - v;
+      }
+    }
+    // Null space update N_i = N_{i-1} null(A_i N_{i-1}) by pivoted Householder QR of B^T.
+    if (me > 0) {
+      if (I + 1 < num_levels && k > 0) {
+        if (z_identity_) {
+          Z.map().setIdentity();
+          z_identity_ = false;
+        }
+        const int rank = nullspaceUpdate(me, k);
+        res.rank = rank;
+        k_ = k - rank;
+      }  // the last level's rank is not needed (and not computed: rank stays 0)
+    }
+    res.nullspace_dim = k_;
+    return true;
+  }
+
+  // Householder QR with column pivoting of B^T (k x me) in qr; returns the numerical rank.
+  int householderQr(int me, int k) {
+    MatMap Q = qr.map();
+    VecMap tv = vmap(tau, me);
+    Q.topLeftCorner(k, me) = B.map().topLeftCorner(me, k).transpose();
+    double maxnorm = 0.0;
+    for (int j = 0; j < me; ++j) maxnorm = std::fmax(maxnorm, Q.col(j).head(k).norm());
+    const double tol = settings->rank_tol * maxnorm;
+    const int steps = std::min(k, me);
+    int rank = 0;
+    for (int j = 0; j < steps; ++j) {
+      int p = j;
+      double best = -1.0;
+      for (int cc = j; cc < me; ++cc) {
+        const double nrm = Q.col(cc).segment(j, k - j).squaredNorm();
+        if (nrm > best) {
+          best = nrm;
+          p = cc;
+        }
+      }
+      if (!(std::sqrt(best) > tol) || maxnorm == 0.0) break;
+      if (p != j) Q.col(j).head(k).swap(Q.col(p).head(k));
+      double beta = 0.0;
+      auto col = Q.col(j).segment(j, k - j);
+      col.makeHouseholderInPlace(tv(j), beta);
+      Q(j, j) = beta;
+      if (j + 1 < me && k - j > 1) {
+        Q.block(j, j + 1, k - j, me - j - 1).applyHouseholderOnTheLeft(Q.col(j).segment(j + 1, k - j - 1), tv(j), work);
+      } else if (j + 1 < me) {
+        Q.block(j, j + 1, 1, me - j - 1) *= (1.0 - tv(j));
+      }
+      ++rank;
+    }
+    return rank;
+  }
+  int nullspaceUpdate(int me, int k) {
+    const int rank = householderQr(me, k);
+    MatMap Zm = Z.map();
+    const MatMap Q = qr.map();
+    // Z <- Z H_0 H_1 ... H_{rank-1}; the trailing k - rank columns span N_i.
+    for (int j = 0; j < rank; ++j) {
+      if (k - j > 1) {
+        Zm.block(0, j, nv, k - j).applyHouseholderOnTheRight(Q.col(j).segment(j + 1, k - j - 1), tau[j], work);
+      } else {
+        Zm.col(j) *= (1.0 - tau[j]);
+      }
+    }
+    for (int j = 0; j < k - rank; ++j) Zm.col(j) = Zm.col(j + rank);
+    return rank;
+  }
+};
+
+}  // namespace detail
 
 template <int NV, bool Dyn, class... Levels>
 class HqpT {
@@ -117,16 +433,36 @@ class HqpT {
     detail::allocate(tau_, kMaxEq);
     detail::allocate(work_, NV + kMaxEq + 1);
     detail::allocate(dv_, kMaxIneq);
-    lb.setConstant(-kInf);
-    ub.setConstant(kInf);
-    xi_.setZero();
-    Z_.setZero();
-    B_.setZero();
-    c_.setZero();
-    qr_.setZero();
-    tau_.setZero();
-    work_.setZero();
-    dv_.setZero();
+    detail::fillValue(lb, -kInf);
+    detail::fillValue(ub, kInf);
+    detail::fillValue(xi_, 0.0);
+    detail::fillValue(Z_, 0.0);
+    detail::fillValue(B_, 0.0);
+    detail::fillValue(c_, 0.0);
+    detail::fillValue(qr_, 0.0);
+    detail::fillValue(tau_, 0.0);
+    detail::fillValue(work_, 0.0);
+    detail::fillValue(dv_, 0.0);
+    setupViews(std::make_index_sequence<sizeof...(Levels)>{});
+    auto& c = core_;
+    c.nv = NV;
+    c.num_levels = kNumLevels;
+    c.sum_ineq = kSumIneq;
+    c.lb = lb.data();
+    c.ub = ub.data();
+    c.xi = xi_.data();
+    c.Z = detail::viewOf(Z_);
+    c.B = detail::viewOf(B_);
+    c.qr = detail::viewOf(qr_);
+    c.c = c_.data();
+    c.tau = tau_.data();
+    c.work = work_.data();
+    c.dv = dv_.data();
+    c.ws = ws_.data();
+    c.row_id = row_id_.data();
+    c.levels = views_.data();
+    c.qp = &qp_.kernel();
+    c.settings = &settings;
     reset();
   }
   HqpT(const HqpT&) = delete;
@@ -138,305 +474,50 @@ class HqpT {
   const auto& level() const { return std::get<I>(levels_); }
 
   /// Forget the warm-start working sets.
-  void reset() {
-    for (auto& w : ws_) w.fill(Side::Inactive);
-  }
+  void reset() { core_.reset(); }
 
   /// Solves eq. 11 level by level. warm_start: start each level QP from its previous working set.
   /// Returns Optimal, or the status of the first level that failed (the solution then holds the
   /// result of the levels above it, which is finite).
   QpStatus solve(bool warm_start = true) {
-    status_ = QpStatus::Optimal;
-    failed_level_ = -1;
-    total_iterations_ = 0;
-    xi_.setZero();
-    if (lb.array().isNaN().any() || ub.array().isNaN().any()) return finish(QpStatus::NonFiniteInput, 0);
-    for (int j = 0; j < NV; ++j) {
-      if (lb(j) > ub(j) || lb(j) == kInf || ub(j) == -kInf) return finish(QpStatus::InvalidBounds, 0);
-    }
-    xi_.setZero();
-    k_ = NV;
-    z_identity_ = true;
-    solveLevels(warm_start, std::make_index_sequence<sizeof...(Levels)>{});
-    return status_;
+    qp_.settings = settings.qp;
+    qp_.settings.hessian_regularization = 0.0;
+    return core_.solve(warm_start);
   }
 
-  QpStatus status() const { return status_; }
-  int failedLevel() const { return failed_level_; }
+  QpStatus status() const { return core_.status_; }
+  int failedLevel() const { return core_.failed_level_; }
   const Vec<NV, Dyn>& solution() const { return xi_; }
-  int totalIterations() const { return total_iterations_; }
+  int totalIterations() const { return core_.total_iterations_; }
   /// Orthonormal basis of the null space after the last solved level (first nullspaceDim() columns).
-  auto nullspaceBasis() const { return Z_.leftCols(k_); }
-  int nullspaceDim() const { return k_; }
+  auto nullspaceBasis() const { return Z_.leftCols(core_.k_); }
+  int nullspaceDim() const { return core_.k_; }
 
  private:
-  QpStatus finish(QpStatus s, int lvl) {
-    if (status_ == QpStatus::Optimal) {
-      status_ = s;
-      failed_level_ = lvl;
-    }
-    return status_;
-  }
-
   template <std::size_t... Is>
-  void solveLevels(bool warm, std::index_sequence<Is...>) {
-    // Stop at the first failing level (short-circuit fold).
-    (void)((solveLevel<static_cast<int>(Is)>(warm) && ...));
-  }
-
-  template <int I>
-  static constexpr int rowOffset() {
+  void setupViews(std::index_sequence<Is...>) {
     constexpr std::array<int, sizeof...(Levels)> sizes{Levels::kIneq...};
-    int o = 0;
-    for (int j = 0; j < I; ++j) o += sizes[static_cast<std::size_t>(j)];
-    return o;
-  }
-
-  template <std::size_t... Js>
-  void appendAllHard([[maybe_unused]] int k, [[maybe_unused]] int& row, std::index_sequence<Js...>) {
-    (appendHardRowsCompact<static_cast<int>(Js)>(k, row), ...);
-  }
-
-  // Appends the rows of level J (< I) as hard rows with frozen slacks r_J* (eq. 11), skipping
-  // rows that are constant on the current null space (their value is fixed and feasible).
-  template <int J>
-  void appendHardRowsCompact(int k, int& row) {
-    auto& lv = std::get<J>(levels_);
-    constexpr int mi = std::tuple_element_t<static_cast<std::size_t>(J), Levels_t>::kIneq;
-    if constexpr (mi > 0) {
-      auto& C = qp_.C;
-      const int first = row;
-      if (z_identity_) {
-        C.block(first, 0, mi, k) = lv.D;
-      } else {
-        C.block(first, 0, mi, k).noalias() = lv.D * Z_.leftCols(k);
-      }
-      dv_.head(mi).noalias() = lv.D * xi_;
-      for (int t = 0; t < mi; ++t) {
-        const double full = lv.D.row(t).norm();
-        const int src = first + t;
-        const double proj = C.row(src).head(k).norm();
-        if (!(full > 0.0) || !(proj > settings.zero_row_tol * full)) continue;  // constant row
-        if (row != src) C.row(row).head(k) = C.row(src).head(k);
-        const double shift = lv.slack(t) + dv_(t);
-        qp_.lo(row) = lv.lo(t) - shift;
-        qp_.hi(row) = lv.hi(t) - shift;
-        row_id_[static_cast<std::size_t>(row)] = rowOffset<J>() + t;
-        ++row;
-      }
-    }
-  }
-
-  template <int I>
-  bool solveLevel(bool warm) {
-    auto& lv = std::get<I>(levels_);
-    constexpr int me = std::tuple_element_t<static_cast<std::size_t>(I), Levels_t>::kEq;
-    constexpr int mi = std::tuple_element_t<static_cast<std::size_t>(I), Levels_t>::kIneq;
-    const int k = k_;
-    lv.num_variables = k;
-    lv.iterations = 0;
-    lv.rank = 0;
-    if (!lv.A.allFinite() || !lv.b.allFinite() || !lv.D.allFinite() || lv.lo.array().isNaN().any() ||
-        lv.hi.array().isNaN().any()) {
-      lv.status = QpStatus::NonFiniteInput;
-      finish(lv.status, I);
-      return false;
-    }
-    for (int t = 0; t < mi; ++t) {
-      if (lv.lo(t) > lv.hi(t) || lv.lo(t) == kInf || lv.hi(t) == -kInf) {
-        lv.status = QpStatus::InvalidBounds;
-        finish(lv.status, I);
-        return false;
-      }
-    }
-    // B = A_i Z, c = b_i - A_i xi*  (eq. 11 objective in z)
-    if constexpr (me > 0) {
-      if (z_identity_) {
-        B_.topRows(me) = lv.A;
-      } else {
-        B_.topLeftCorner(me, k).noalias() = lv.A * Z_.leftCols(k);
-      }
-      c_.head(me) = lv.b;
-      c_.head(me).noalias() -= lv.A * xi_;
-    }
-    const int nq = k + mi;
-    if (nq > 0) {
-      auto& qp = qp_;
-      qp.setDimensions(nq, 0, kQpRows);
-      // Hessian [B^T B + eps I, 0; 0, I], gradient [-B^T c; 0]
-      if constexpr (me > 0) {
-        qp.H.topLeftCorner(k, k).noalias() = B_.topLeftCorner(me, k).transpose() * B_.topLeftCorner(me, k);
-        qp.g.head(k).noalias() = -B_.topLeftCorner(me, k).transpose() * c_.head(me);
-      } else {
-        qp.H.topLeftCorner(k, k).setZero();
-        qp.g.head(k).setZero();
-      }
-      qp.H.topLeftCorner(k, k).diagonal().array() += settings.regularization;
-      if constexpr (mi > 0) {
-        qp.H.block(k, 0, mi, k).setZero();
-        qp.H.block(0, k, k, mi).setZero();
-        qp.H.block(k, k, mi, mi).setIdentity();
-        qp.g.segment(k, mi).setZero();
-      }
-      qp.setIdentityTail(mi);
-      qp.settings = settings.qp;
-      qp.settings.hessian_regularization = 0.0;
-      // Rows: hard rows of higher levels, then bounds (levels with Z != I), then own soft rows.
-      int row = 0;
-      appendAllHard(k, row, std::make_index_sequence<static_cast<std::size_t>(I)>{});
-      qp.lb.head(nq).setConstant(-kInf);
-      qp.ub.head(nq).setConstant(kInf);
-      if (z_identity_) {
-        qp.lb.head(NV) = lb;
-        qp.ub.head(NV) = ub;
-      } else {
-        for (int v = 0; v < NV; ++v) {
-          if (lb(v) == -kInf && ub(v) == kInf) continue;
-          if (!(Z_.row(v).head(k).norm() > settings.zero_row_tol)) continue;  // fixed by equalities
-          qp.C.row(row).head(k) = Z_.row(v).head(k);
-          qp.lo(row) = lb(v) - xi_(v);
-          qp.hi(row) = ub(v) - xi_(v);
-          row_id_[static_cast<std::size_t>(row)] = kSumIneq + v;
-          ++row;
-        }
-      }
-      const int hard_rows = row;
-      if constexpr (mi > 0) {
-        if (z_identity_) {
-          qp.C.block(row, 0, mi, k) = lv.D;
-        } else {
-          qp.C.block(row, 0, mi, k).noalias() = lv.D * Z_.leftCols(k);
-        }
-        dv_.head(mi).noalias() = lv.D * xi_;
-        for (int t = 0; t < mi; ++t) {
-          qp.lo(row + t) = lv.lo(t) - dv_(t);
-          qp.hi(row + t) = lv.hi(t) - dv_(t);
-          row_id_[static_cast<std::size_t>(row + t)] = rowOffset<I>() + t;
-        }
-        row += mi;
-      }
-      if (hard_rows > 0) qp.C.block(0, k, hard_rows, mi).setZero();
-      if constexpr (mi > 0) qp.C.block(hard_rows, k, mi, mi).setIdentity();
-      qp.setDimensions(nq, 0, row);
-      qp.setIdentityTail(mi);
-
-      QpStatus st;
-      if (warm) {
-        auto& w = qp_ws_;
-        auto& mine = ws_[static_cast<std::size_t>(I)];
-        w.clear();
-        for (int r = 0; r < row; ++r) w.ineq[static_cast<std::size_t>(r)] = mine[static_cast<std::size_t>(row_id_[static_cast<std::size_t>(r)])];
-        if (z_identity_) {
-          for (int v = 0; v < NV; ++v) w.bound[static_cast<std::size_t>(v)] = mine[static_cast<std::size_t>(kSumIneq + v)];
-        }
-        st = qp.solve(w);
-      } else {
-        st = qp.solve();
-      }
-      // Remember the working set keyed by (level, row) / bound index.
-      {
-        auto& mine = ws_[static_cast<std::size_t>(I)];
-        mine.fill(Side::Inactive);
-        const auto& w = qp.workingSet();
-        for (int r = 0; r < row; ++r) mine[static_cast<std::size_t>(row_id_[static_cast<std::size_t>(r)])] = w.ineq[static_cast<std::size_t>(r)];
-        if (z_identity_) {
-          for (int v = 0; v < NV; ++v) mine[static_cast<std::size_t>(kSumIneq + v)] = w.bound[static_cast<std::size_t>(v)];
-        }
-      }
-      lv.status = st;
-      lv.iterations = qp.iterations();
-      total_iterations_ += qp.iterations();
-      if (st != QpStatus::Optimal) {
-        finish(st, I);
-        return false;
-      }
-      // xi* += Z z
-      if (k > 0) {
-        if (z_identity_) {
-          xi_ += qp.x().head(NV);
-        } else {
-          xi_.noalias() += Z_.leftCols(k) * qp.x().head(k);
-        }
-      }
-    } else {
-      lv.status = QpStatus::Optimal;
-    }
-    // Slacks at the final point: r = proj_[lo,hi](D xi) - D xi (the QP's r, computed exactly).
-    if constexpr (mi > 0) {
-      dv_.head(mi).noalias() = lv.D * xi_;
-      for (int t = 0; t < mi; ++t) {
-        const double v = dv_(t);
-        lv.slack(t) = std::clamp(v, lv.lo(t), lv.hi(t)) - v;
-      }
-    }
-    // Null space update N_i = N_{i-1} null(A_i N_{i-1}) by pivoted Householder QR of B^T.
-    if constexpr (me > 0) {
-      if (I + 1 < kNumLevels && k > 0) {
-        if (z_identity_) {
-          Z_.setIdentity();
-          z_identity_ = false;
-        }
-        const int rank = nullspaceUpdate(me, k);
-        lv.rank = rank;
-        k_ = k - rank;
-      }  // the last level's rank is not needed (and not computed: rank stays 0)
-    }
-    lv.nullspace_dim = k_;
-    return true;
-  }
-
-  // Householder QR with column pivoting of B^T (k x me) in qr_; returns the numerical rank.
-  int householderQr(int me, int k) {
-    qr_.topLeftCorner(k, me) = B_.topLeftCorner(me, k).transpose();
-    double maxnorm = 0.0;
-    for (int j = 0; j < me; ++j) maxnorm = std::fmax(maxnorm, qr_.col(j).head(k).norm());
-    const double tol = settings.rank_tol * maxnorm;
-    const int steps = std::min(k, me);
-    int rank = 0;
-    for (int j = 0; j < steps; ++j) {
-      int p = j;
-      double best = -1.0;
-      for (int c = j; c < me; ++c) {
-        const double nrm = qr_.col(c).segment(j, k - j).squaredNorm();
-        if (nrm > best) {
-          best = nrm;
-          p = c;
-        }
-      }
-      if (!(std::sqrt(best) > tol) || maxnorm == 0.0) break;
-      if (p != j) qr_.col(j).head(k).swap(qr_.col(p).head(k));
-      double beta = 0.0;
-      auto col = qr_.col(j).segment(j, k - j);
-      col.makeHouseholderInPlace(tau_(j), beta);
-      qr_(j, j) = beta;
-      if (j + 1 < me && k - j > 1) {
-        qr_.block(j, j + 1, k - j, me - j - 1)
-            .applyHouseholderOnTheLeft(qr_.col(j).segment(j + 1, k - j - 1), tau_(j), work_.data());
-      } else if (j + 1 < me) {
-        qr_.block(j, j + 1, 1, me - j - 1) *= (1.0 - tau_(j));
-      }
-      ++rank;
-    }
-    return rank;
-  }
-  int nullspaceUpdate(int me, int k) {
-    const int rank = householderQr(me, k);
-    // Z <- Z H_0 H_1 ... H_{rank-1}; the trailing k - rank columns span N_i.
-    for (int j = 0; j < rank; ++j) {
-      if (k - j > 1) {
-        Z_.block(0, j, NV, k - j).applyHouseholderOnTheRight(qr_.col(j).segment(j + 1, k - j - 1), tau_(j), work_.data());
-      } else {
-        Z_.col(j) *= (1.0 - tau_(j));
-      }
-    }
-    for (int j = 0; j < k - rank; ++j) Z_.col(j) = Z_.col(j + rank);
-    return rank;
+    int offset = 0;
+    auto one = [&](auto& lv, detail::HqpLevelView& v, std::size_t i) {
+      v.A = detail::viewOf(lv.A);
+      v.D = detail::viewOf(lv.D);
+      v.b = lv.b.data();
+      v.lo = lv.lo.data();
+      v.hi = lv.hi.data();
+      v.slack = lv.slack.data();
+      v.me = static_cast<int>(lv.A.rows());
+      v.mi = static_cast<int>(lv.D.rows());
+      v.row_offset = offset;
+      v.res = &lv;
+      offset += sizes[i];
+    };
+    (one(std::get<Is>(levels_), views_[Is], Is), ...);
   }
 
   Levels_t levels_;
+  std::array<detail::HqpLevelView, sizeof...(Levels)> views_{};
   LevelQp qp_;
-  typename LevelQp::WorkingSetType qp_ws_;
-  std::array<std::array<Side, static_cast<std::size_t>(kSumIneq + NV)>, sizeof...(Levels)> ws_{};
+  std::array<Side, static_cast<std::size_t>(kNumLevels * (kSumIneq + NV))> ws_{};
   std::array<int, static_cast<std::size_t>(kQpRows)> row_id_{};
   Vec<NV, Dyn> xi_;
   Mat<NV, NV, Dyn> Z_;
@@ -446,11 +527,7 @@ class HqpT {
   Vec<kMaxEq, Dyn> tau_;
   Vec<NV + kMaxEq + 1, Dyn> work_;
   Vec<kMaxIneq, Dyn> dv_;
-  int k_ = NV;
-  bool z_identity_ = true;
-  QpStatus status_ = QpStatus::NotSolved;
-  int failed_level_ = -1;
-  int total_iterations_ = 0;
+  detail::HqpCore core_;
 };
 
 /// Fixed-size hierarchical QP (the default; no heap).

@@ -7,6 +7,7 @@
 // variant resizes (and hence allocates) inside solve().
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <type_traits>
@@ -32,6 +33,31 @@ template <class V>
 void allocate(V& v, Eigen::Index size) {
   if constexpr (V::SizeAtCompileTime == Eigen::Dynamic) v.resize(size);
 }
+/// Sets every coefficient of a (fixed or dynamic) plain matrix without instantiating an Eigen
+/// assignment kernel for its size.
+template <class M>
+void fillValue(M& m, double v) {
+  std::fill_n(m.data(), m.size(), v);
+}
+
+// ---- size-independent views used by the algorithm kernels (compiled once, for all sizes).
+// The templated classes own fixed-size (or capacity-sized dynamic) storage and hand the kernels
+// raw views of it; the kernels wrap them in Eigen::Map, which never allocates.
+using MatMap = Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
+using VecMap = Eigen::Map<Eigen::VectorXd>;
+
+/// Column-major matrix view: data, full rows/cols of the storage, outer stride.
+struct MatView {
+  double* data = nullptr;
+  int rows = 0, cols = 0, stride = 1;
+  MatMap map() const { return MatMap(data, rows, cols, Eigen::OuterStride<>(stride)); }
+};
+template <class M>
+MatView viewOf(M& m) {
+  return {m.data(), static_cast<int>(m.rows()), static_cast<int>(m.cols()),
+          m.rows() > 0 ? static_cast<int>(m.rows()) : 1};
+}
+inline VecMap vmap(double* p, int n) { return VecMap(p, n); }
 }  // namespace detail
 
 /// Side of an inequality row or a variable bound in a working set.

@@ -6,4 +6,7 @@ bash scripts/deps.sh
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DSPWBC_BUILD_TESTS=OFF
 cmake --build build --parallel "$(nproc)"
 ./build/examples/biped_summary
+# The main demo (docs/simulation.md): the biped in MuJoCo under RD-WBC, headless; sway, squat,
+# the Fig. 7 pushes and 20 Fig. 9 impacts; prints the summary, writes CSV logs to build/sim_logs.
+./build/examples/sim/biped_sim --controller rd --out build/sim_logs
 ./build/benchmarks/bench_dynamics --benchmark_repetitions=3 --benchmark_report_aggregates_only=true

@@ -1,0 +1,568 @@
+/// @file biped_sim.cpp
+/// The reference biped in MuJoCo under RD-WBC, FD-WBC or DMC (issue 6, Sec. V of the paper):
+/// standing from the bent-knee stance, a body sway (±3 cm in y, 0.5 Hz) and a squat (±3 cm in z,
+/// 0.5 Hz) tracked through eq. 18's PD law, then the paper's disturbances as equivalent impulses
+/// (mujoco_backend.hpp): a 2 kg ball at 5 m/s from the sagittal and from the coronal side
+/// (Fig. 7) and a 5 kg ball released from a fixed height, 20 times (Fig. 9). Prints a summary and
+/// writes CSV logs (scripts/plot_sim.py turns them into the plots of docs/simulation.md).
+///
+///   biped_sim [--controller rd|fd|dmc] [--duration S] [--out DIR] [--no-disturbances] [--quick]
+///             [--drop-height M]
+///
+/// Exit code: 0 the robot stayed up, 1 it fell, 2 set-up error.
+///
+/// The loop (1 kHz): backend.read() → SafetySupervisor (reading checks) → updateBipedState
+/// (actuated joints from the reading, passive joints by the loop forward solvers, base from
+/// ground truth) → references → controller tick → JointCommand → backend.write + step.
+/// Everything the loop touches is allocated at start-up (logs reserved up front).
+#include <mujoco_backend.hpp>
+#include <sim_controllers.hpp>
+
+#include <spwbc/hardware/hardware.hpp>
+#include <spwbc/robots/biped_stance.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <numbers>
+#include <string>
+#include <sys/stat.h>
+#include <vector>
+
+using namespace spwbc;
+using robots::BipedTree;
+
+namespace {
+
+constexpr Scalar kG = 9.81;
+constexpr Scalar kPi = std::numbers::pi;
+
+// ----------------------------------------------------------------------------------------------
+// Options and the schedule.
+
+struct Options {
+  std::string controller = "rd";
+  std::string out_dir;  // empty: no CSV
+  Scalar duration = -1;  // < 0: the whole schedule
+  bool disturbances = true;
+  bool quick = false;
+  Scalar body_gains[4] = {60, 15, 150, 25};  // kp_lin, kd_lin, kp_ang, kd_ang of eq. 18
+  Scalar floor_friction = 1.0;  // MuJoCo's sliding friction of the floor and soles (the controllers assume 0.6)
+  Scalar drop_height = 0.3;  // [m] (Fig. 9's ball: 5 kg; 0.3 m → 12.1 N s, see docs/simulation.md)
+};
+
+enum class EventKind { Sagittal, Coronal, Drop };
+const char* to_string(EventKind k) {
+  switch (k) {
+    case EventKind::Sagittal: return "sagittal";
+    case EventKind::Coronal: return "coronal";
+    case EventKind::Drop: return "drop";
+  }
+  return "?";
+}
+
+struct Event {
+  EventKind kind;
+  Scalar t;          // [s]
+  Vector3 impulse;   // world [N s]
+  Vector3 point;     // pelvis-body frame
+  bool at_com;       // push at the body's CoM (point ignored)
+};
+
+struct Schedule {
+  Scalar settle_end = 1.0;               // stand still
+  Scalar sway_begin = 1.0, sway_end = 5.0;   // ±3 cm in y at 0.5 Hz (2 periods)
+  Scalar squat_begin = 5.0, squat_end = 9.0; // ±3 cm in z at 0.5 Hz (2 periods)
+  Scalar amplitude = 0.03, frequency = 0.5;
+  std::vector<Event> events;
+  Scalar end = 0;
+};
+
+// Fig. 7's ball: 2 kg at 5 m/s (10 N s); Fig. 9's: 5 kg released from drop_height (pendulum-like:
+// it hits the back of the torso horizontally at sqrt(2 g h), pushing the robot forward).
+constexpr Scalar kPushMass = 2.0, kPushSpeed = 5.0, kDropMass = 5.0;
+constexpr int kDrops = 20;
+constexpr Scalar kDropRecovery = 3.0;                 // [s] between drops
+const Vector3 kDropPoint(0.0, 0.0, 0.45);             // on the torso (its CoM is 0.25 m above the pelvis)
+
+Schedule makeSchedule(const Options& o) {
+  Schedule s;
+  if (o.quick) {
+    s.settle_end = 0.5;
+    s.sway_begin = 0.5;
+    s.sway_end = 2.5;  // one period
+    s.squat_begin = s.squat_end = 2.5;
+    s.end = 4.0;
+    if (o.disturbances)
+      s.events.push_back({EventKind::Sagittal, 2.5, Vector3(sim::ballImpulse(kPushMass, kPushSpeed), 0, 0),
+                          Vector3::Zero(), true});
+  } else {
+    Scalar t = 10.0;
+    if (o.disturbances) {
+      s.events.push_back({EventKind::Sagittal, t, Vector3(sim::ballImpulse(kPushMass, kPushSpeed), 0, 0),
+                          Vector3::Zero(), true});
+      t += 3.0;
+      s.events.push_back({EventKind::Coronal, t, Vector3(0, sim::ballImpulse(kPushMass, kPushSpeed), 0),
+                          Vector3::Zero(), true});
+      t += 3.0;
+      const Scalar J = sim::ballImpulse(kDropMass, sim::dropSpeed(o.drop_height, kG));
+      for (int k = 0; k < kDrops; ++k, t += kDropRecovery)
+        s.events.push_back({EventKind::Drop, t, Vector3(J, 0, 0), kDropPoint, false});
+    }
+    s.end = t;
+  }
+  if (o.duration > 0) s.end = o.duration;
+  return s;
+}
+
+/// Smooth window: 0 before a, 1 after a + r, quintic smoothstep in between; value, d/dt, d²/dt².
+void smoothstep(Scalar t, Scalar a, Scalar r, Scalar& w, Scalar& dw, Scalar& ddw) {
+  const Scalar x = (t - a) / r;
+  if (x <= 0 || x >= 1) {
+    w = x <= 0 ? 0 : 1;
+    dw = ddw = 0;
+    return;
+  }
+  w = x * x * x * (10 - 15 * x + 6 * x * x);
+  dw = 30 * x * x * (1 - x) * (1 - x) / r;
+  ddw = 60 * x * (1 - x) * (1 - 2 * x) / (r * r);
+}
+
+/// A sin(ω (t − t0)) on [t0, t1] faded in over the first and out over the last 0.5 s:
+/// position, velocity, acceleration (analytic).
+void fadedSine(Scalar t, Scalar t0, Scalar t1, Scalar A, Scalar f, Scalar& y, Scalar& dy, Scalar& ddy) {
+  y = dy = ddy = 0;
+  if (!(t > t0 && t < t1)) return;
+  const Scalar ramp = 0.5;
+  Scalar a, da, dda, b, db, ddb;
+  smoothstep(t, t0, ramp, a, da, dda);
+  smoothstep(t, t1 - ramp, ramp, b, db, ddb);
+  const Scalar w = a * (1 - b), dw = da * (1 - b) - a * db, ddw = dda * (1 - b) - 2 * da * db - a * ddb;
+  const Scalar om = 2 * kPi * f, ph = om * (t - t0);
+  const Scalar s = A * std::sin(ph), ds = A * om * std::cos(ph), dds = -A * om * om * std::sin(ph);
+  y = w * s;
+  dy = dw * s + w * ds;
+  ddy = ddw * s + 2 * dw * ds + w * dds;
+}
+
+// ----------------------------------------------------------------------------------------------
+// Logs (preallocated).
+
+struct LogRow {
+  float t;
+  float p[3], p_ref[3];
+  float roll, pitch, yaw;
+  float vel[3];            // pelvis linear velocity, world [m/s]
+  float tau_wbc[12];       // controller torques (DMC: unclamped mapped motor torques)
+  float tau_applied[12];   // drive torques at the last substep (clamped to the limits)
+  float tau_serial[4];     // DMC: serial ankle torques (l pitch, l roll, r pitch, r roll)
+  float tick_us;           // controller tick wall time
+  float vmax_act;          // max |v| over the actuated joints (reading) [rad/s]
+  float foot[2][3];        // foot (ankle-roll body) origins, world [m] (MuJoCo)
+  float force[2][3];       // the controller's contact forces per foot, world [N]
+  float min_lambda_c;      // smallest friction-pyramid coefficient of the DS solution [N]
+  int status, qp_status, fallback, motor_limit_exceeded, qp_iterations, safe_mode, event;
+};
+
+struct EventResult {
+  Event ev;
+  Scalar pitch0 = 0;          // pitch just before the impact
+  Scalar max_pitch_dev = 0;   // max |pitch − pitch0| until the next event [rad]
+  Scalar max_vx = 0;          // max forward speed (world x) [m/s]
+  Scalar max_vy = 0;          // max |lateral speed| [m/s]
+  Scalar max_tick_us = 0;     // max controller tick in the window
+  bool fell = false;
+};
+
+double percentile(std::vector<double> x, double p) {  // copy: start-up / summary only
+  if (x.empty()) return 0;
+  const std::size_t k = std::min(x.size() - 1, std::size_t(p * double(x.size() - 1) + 0.5));
+  std::nth_element(x.begin(), x.begin() + long(k), x.end());
+  return x[k];
+}
+
+bool parse(int argc, char** argv, Options& o) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&](const char* what) -> const char* {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "%s needs %s\n", a.c_str(), what);
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--controller") o.controller = next("rd|fd|dmc");
+    else if (a == "--duration") o.duration = std::atof(next("seconds"));
+    else if (a == "--out") o.out_dir = next("a directory");
+    else if (a == "--no-disturbances") o.disturbances = false;
+    else if (a == "--quick") o.quick = true;
+    else if (a == "--drop-height") o.drop_height = std::atof(next("metres"));
+    else if (a == "--floor-friction") o.floor_friction = std::atof(next("mu"));
+    else if (a == "--body-gains") {
+      const char* g = next("KP_LIN,KD_LIN,KP_ANG,KD_ANG");
+      if (std::sscanf(g, "%lf,%lf,%lf,%lf", &o.body_gains[0], &o.body_gains[1], &o.body_gains[2], &o.body_gains[3]) != 4)
+        return false;
+    }
+    else if (a == "-h" || a == "--help") {
+      std::puts("biped_sim [--controller rd|fd|dmc] [--duration S] [--out DIR] [--no-disturbances] [--quick]\n"
+                "          [--drop-height M] [--body-gains KP_LIN,KD_LIN,KP_ANG,KD_ANG] [--floor-friction MU]");
+      std::exit(0);
+    } else {
+      std::fprintf(stderr, "unknown option %s (--help)\n", a.c_str());
+      return false;
+    }
+  }
+  return o.controller == "rd" || o.controller == "fd" || o.controller == "dmc";
+}
+
+/// Gains of the body task (eq. 18), the same for the three controllers; the weights stay
+/// WbcSettings' defaults.
+void tune(wbc::WbcSettings& s, const Scalar g[4]) {
+  s.body_gains.kp_lin.setConstant(g[0]);
+  s.body_gains.kd_lin.setConstant(g[1]);
+  s.body_gains.kp_ang.setConstant(g[2]);
+  s.body_gains.kd_ang.setConstant(g[3]);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options opt;
+  if (!parse(argc, argv, opt)) {
+    std::fprintf(stderr, "usage: biped_sim [--controller rd|fd|dmc] [--duration S] [--out DIR] [--no-disturbances] "
+                         "[--quick] [--drop-height M]\n");
+    return 2;
+  }
+  const Schedule sched = makeSchedule(opt);
+
+  // --- Start-up (allocations allowed) -----------------------------------------------------------
+  const robots::BipedModel model = robots::makeBipedModel();
+  const robots::BipedLoopModel loops = robots::makeBipedLoopModel(model);
+  static robots::BipedData data;
+  static robots::BipedLoopData ld;
+  Vec<39> q0;
+  if (!robots::bipedCrouchedConfiguration(model, loops, q0)) {
+    std::fprintf(stderr, "bipedCrouchedConfiguration failed\n");
+    return 2;
+  }
+  const Vec<34> v0 = Vec<34>::Zero();
+
+  sim::MujocoBackend robot(SPWBC_BIPED_MJCF);
+  if (!robot.ok()) {
+    std::fprintf(stderr, "%s\n", robot.error().c_str());
+    return 2;
+  }
+  // Floor / sole friction: the controllers' friction pyramids use μ = 0.6 (BipedGeometry::friction,
+  // the MJCF's value). With the simulated μ equal to the controller's, forces on the pyramid's edge
+  // make MuJoCo's soft contacts creep and the feet drift apart over the pushes; the simulated floor
+  // gets a margin instead (as a real floor would need one): μ_sim = floor_friction.
+  {
+    mjModel* m = robot.mjModelPtr();
+    for (int g = 0; g < m->ngeom; ++g)
+      if (m->geom_condim[g] >= 3) m->geom_friction[3 * g] = opt.floor_friction;
+  }
+  robot.resetTo(q0, v0);
+
+  std::unique_ptr<sim::SimController> ctrl;
+  if (opt.controller == "rd") ctrl = sim::makeRdController(model, loops);
+  else if (opt.controller == "fd") ctrl = sim::makeFdController(model, loops);
+  else ctrl = sim::makeDmcController(model);
+  tune(ctrl->settings(), opt.body_gains);
+
+  hardware::SafetySupervisor<hardware::kBipedNumActuated> safety(hardware::safetyConfig(model, 2.0));
+  const Vec<12> effort = robot.effortLimits();
+
+  // Low-level command gains (the drives, every 0.5 ms substep): the WBC torque is feed-forward;
+  // q_des / v_des are the WBC's motion predicted one tick ahead (q + v dt + ½ v̇* dt², v + v̇* dt),
+  // so the PD only resists deviations from the commanded motion within a tick. Small gains: the
+  // WBC stays in charge.
+  Vec<12> kp, kd;
+  for (int i = 0; i < 12; ++i) {
+    const bool motor = (i % 6) >= 4;
+    kp[i] = motor ? 10.0 : 30.0;
+    kd[i] = motor ? 0.3 : 1.0;
+  }
+
+  // References: the pelvis at the start pose, upright; feet where they start; half the weight per foot.
+  forwardKinematics(model, data, q0);
+  wbc::WbcReferences ref;
+  ref.phase = wbc::ContactPhase::DS;
+  ref.body.R = Matrix3::Identity();
+  const Vector3 p0 = q0.head<3>();
+  for (int s = 0; s < 2; ++s) {
+    ref.foot[s].R = data.oMi[std::size_t(robots::BipedBodies::foot[s])].R;
+    ref.foot[s].p = data.oMi[std::size_t(robots::BipedBodies::foot[s])].p;
+    ref.wrench[s] << 0, 0, 0, 0, 0, 0.5 * model.totalMass() * kG;
+  }
+
+  const long n_ticks = long(std::lround(sched.end / robot.period()));
+  std::vector<LogRow> log;
+  log.reserve(std::size_t(n_ticks) + 1);
+  std::vector<double> tick_us;
+  tick_us.reserve(std::size_t(n_ticks) + 1);
+  std::vector<EventResult> events;
+  events.reserve(sched.events.size());
+  std::vector<long> event_tick;
+  for (const Event& e : sched.events) event_tick.push_back(long(std::lround(e.t / robot.period())));
+
+  Vec<39> q = q0;
+  Vec<34> v = v0;
+  robots::WbcOutput out;
+  hardware::JointCommand cmd;
+  std::size_t next_event = 0;
+  long negative_lambda_ticks = 0;
+  Scalar min_lambda = 0;
+  long qp_failures = 0, fallback_ticks = 0, state_failures = 0, wbc_limit_ticks = 0, drive_sat_ticks = 0;
+  int consecutive_failures = 0;
+  Scalar max_pitch = 0, max_roll = 0, max_vx = 0, max_tau_ratio = 0, max_track_y = 0, max_track_z = 0;
+  bool fell = false;
+  Scalar t_fall = -1, t_safe = -1;
+  const Scalar dt = robot.period();
+
+  std::printf("biped_sim: controller %s, %.1f s, %zu disturbances, drop height %.2f m\n", ctrl->name(), sched.end,
+              sched.events.size(), opt.drop_height);
+
+  // --- The control loop -------------------------------------------------------------------------
+  for (long k = 0; k < n_ticks; ++k) {
+    const Scalar t = k * dt;
+    const hardware::RobotReading r = robot.read();
+    safety.onReading(r);
+    if (!safety.engaged()) {
+      const auto su = hardware::updateBipedState(model, data, loops, ld, r, q, v);
+      if (!su.ok()) {
+        ++state_failures;
+        if (su.status == hardware::StateUpdateStatus::PositionSolverFailed ||
+            su.status == hardware::StateUpdateStatus::InvalidReading)
+          safety.engage(hardware::SafeModeReason::StateUpdate);
+      }
+    }
+
+    // References (eq. 18 is applied by the controller: a* = a_ref + Kd (v_ref − v) + Kp (p_ref − p)).
+    Scalar y, dy, ddy, z, dz, ddz;
+    fadedSine(t, sched.sway_begin, sched.sway_end, sched.amplitude, sched.frequency, y, dy, ddy);
+    fadedSine(t, sched.squat_begin, sched.squat_end, sched.amplitude, sched.frequency, z, dz, ddz);
+    ref.body.p = p0 + Vector3(0, y, z);
+    ref.body.twist << 0, 0, 0, 0, dy, dz;
+    ref.body.accel << 0, 0, 0, 0, ddy, ddz;
+
+    float us = 0;
+    if (!safety.engaged()) {
+      const auto c0 = std::chrono::steady_clock::now();
+      const wbc::WbcStatus st = ctrl->tick(q, v, ref, out);
+      const auto c1 = std::chrono::steady_clock::now();
+      us = float(std::chrono::duration<double, std::micro>(c1 - c0).count());
+      tick_us.push_back(us);
+      if (st != wbc::WbcStatus::Ok) {
+        ++qp_failures;
+        if (++consecutive_failures > 200) safety.engage(hardware::SafeModeReason::Controller);
+      } else {
+        consecutive_failures = 0;
+      }
+      if (out.fallback) ++fallback_ticks;
+      if (ctrl->minContactCoefficient() < -1e-6) ++negative_lambda_ticks;
+      min_lambda = std::min(min_lambda, ctrl->minContactCoefficient());
+      if ((out.tau.cwiseAbs() - effort).maxCoeff() > 1e-9) ++wbc_limit_ticks;
+      for (int i = 0; i < 12; ++i) {
+        const int iv = BipedTree::actuated_v[std::size_t(i)];
+        const Scalar qa = r.q_act[i], va = r.v_act[i], a = out.fallback ? 0 : out.vdot[iv];
+        cmd.tau_ff[i] = out.tau[i];
+        cmd.q_des[i] = qa + va * dt + 0.5 * a * dt * dt;
+        cmd.v_des[i] = va + a * dt;
+        cmd.kp[i] = kp[i];
+        cmd.kd[i] = kd[i];
+      }
+    }
+    if (safety.engaged() && t_safe < 0) t_safe = t;
+    robot.write(safety.filter(cmd));
+
+    if (next_event < sched.events.size() && k == event_tick[next_event]) {
+      const Event& e = sched.events[next_event];
+      const Vector3* pt = e.at_com ? nullptr : &e.point;
+      robot.applyImpulse(robots::BipedBodies::pelvis, e.impulse, 0.01, pt);
+      EventResult er;
+      er.ev = e;
+      const Matrix3 R = Quaternion(r.base_pose[6], r.base_pose[3], r.base_pose[4], r.base_pose[5]).toRotationMatrix();
+      er.pitch0 = std::asin(std::clamp(-R(2, 0), Scalar(-1), Scalar(1)));
+      events.push_back(er);
+      ++next_event;
+    }
+    robot.step();
+
+    // Log the state after the step (true state: ground truth of the backend).
+    const hardware::RobotReading& s = robot.read();
+    const Matrix3 R = Quaternion(s.base_pose[6], s.base_pose[3], s.base_pose[4], s.base_pose[5]).toRotationMatrix();
+    const Vector3 vel = R * s.base_twist.tail<3>();
+    const Scalar pitch = std::asin(std::clamp(-R(2, 0), Scalar(-1), Scalar(1)));
+    const Scalar roll = std::atan2(R(2, 1), R(2, 2)), yaw = std::atan2(R(1, 0), R(0, 0));
+    LogRow row{};
+    row.t = float(t + dt);
+    for (int i = 0; i < 3; ++i) {
+      row.p[i] = float(s.base_pose[i]);
+      row.p_ref[i] = float(ref.body.p[i]);
+      row.vel[i] = float(vel[i]);
+    }
+    row.roll = float(roll);
+    row.pitch = float(pitch);
+    row.yaw = float(yaw);
+    const Vec<12>& applied = robot.lastTorque();
+    bool sat = false;
+    for (int i = 0; i < 12; ++i) {
+      row.tau_wbc[i] = float(out.tau[i]);
+      row.tau_applied[i] = float(applied[i]);
+      sat = sat || std::abs(applied[i]) >= effort[i] - 1e-9;
+      max_tau_ratio = std::max(max_tau_ratio, std::abs(out.tau[i]) / effort[i]);
+    }
+    if (sat) ++drive_sat_ticks;
+    row.tau_serial[0] = float(out.tau_serial[4]);
+    row.tau_serial[1] = float(out.tau_serial[5]);
+    row.tau_serial[2] = float(out.tau_serial[10]);
+    row.tau_serial[3] = float(out.tau_serial[11]);
+    row.tick_us = us;
+    row.min_lambda_c = float(ctrl->minContactCoefficient());
+    row.vmax_act = float(s.v_act.cwiseAbs().maxCoeff());
+    for (int sd = 0; sd < 2; ++sd)
+      for (int i = 0; i < 3; ++i) row.force[sd][i] = float(out.wrench[sd][3 + i]);
+    for (int sd = 0; sd < 2; ++sd)
+      for (int i = 0; i < 3; ++i)
+        row.foot[sd][i] = float(robot.mjDataPtr()->xpos[3 * robot.mjBody(robots::BipedBodies::foot[sd]) + i]);
+    row.status = int(out.status);
+    row.qp_status = int(out.qp_status);
+    row.fallback = out.fallback ? 1 : 0;
+    row.motor_limit_exceeded = ctrl->motorLimitExceeded() ? 1 : 0;
+    row.qp_iterations = out.qp_iterations;
+    row.safe_mode = safety.engaged() ? 1 : 0;
+    row.event = next_event > 0 && k == event_tick[next_event - 1] ? int(next_event) : 0;
+    log.push_back(row);
+
+    max_pitch = std::max(max_pitch, std::abs(pitch));
+    max_roll = std::max(max_roll, std::abs(roll));
+    max_vx = std::max(max_vx, vel.x());
+    if (next_event == 0) {  // tracking error before the disturbances
+      max_track_y = std::max(max_track_y, std::abs(s.base_pose[1] - ref.body.p.y()));
+      max_track_z = std::max(max_track_z, std::abs(s.base_pose[2] - ref.body.p.z()));
+    }
+    if (!events.empty()) {
+      EventResult& er = events.back();
+      er.max_pitch_dev = std::max(er.max_pitch_dev, std::abs(pitch - er.pitch0));
+      er.max_vx = std::max(er.max_vx, vel.x());
+      er.max_vy = std::max(er.max_vy, std::abs(vel.y()));
+      er.max_tick_us = std::max(er.max_tick_us, Scalar(us));
+    }
+    // Fallen: the pelvis tilted by more than 0.6 rad or dropped by more than 0.25 m.
+    if (std::acos(std::clamp(R(2, 2), Scalar(-1), Scalar(1))) > 0.6 || s.base_pose[2] < p0.z() - 0.25) {
+      fell = true;
+      t_fall = t + dt;
+      if (!events.empty()) events.back().fell = true;
+      break;
+    }
+  }
+
+  // --- Summary ----------------------------------------------------------------------------------
+  constexpr Scalar deg = 180 / kPi;
+  const double med = percentile(tick_us, 0.5), p99 = percentile(tick_us, 0.99),
+               mx = tick_us.empty() ? 0 : *std::max_element(tick_us.begin(), tick_us.end());
+  std::printf("\n== summary: %s ==\n", ctrl->name());
+  if (fell) std::printf("result                 FELL at t = %.3f s\n", t_fall);
+  else std::printf("result                 stayed up (%.1f s simulated)\n", sched.end);
+  std::printf("max |pitch|            %.2f deg   max |roll| %.2f deg\n", max_pitch * deg, max_roll * deg);
+  std::printf("max forward speed      %.3f m/s\n", max_vx);
+  std::printf("tracking (sway/squat)  max |y - y_ref| %.1f mm, max |z - z_ref| %.1f mm\n", 1e3 * max_track_y,
+              1e3 * max_track_z);
+  std::printf("motor torque limits    %ld ticks with a controller torque beyond a motor limit (max |tau|/limit "
+              "%.2f), %ld ticks with a saturated drive\n",
+              wbc_limit_ticks, max_tau_ratio, drive_sat_ticks);
+  std::printf("controller failures    %ld ticks not Ok (%ld on fallback torques), %ld state-update failures, "
+              "safe mode %s\n",
+              qp_failures, fallback_ticks, state_failures, safety.engaged() ? to_string(safety.reason()) : "never");
+  std::printf("pyramid coefficients   %ld ticks with a negative λ_c on an Optimal solution (min %.3g N; known HQP "
+              "warm-start issue)\n",
+              negative_lambda_ticks, min_lambda);
+  if (safety.engaged())
+    std::printf("safe mode              engaged at t = %.3f s (reading check: %s, joint %d)\n", t_safe,
+                hardware::to_string(safety.lastReadingFault().status), safety.lastReadingFault().joint);
+  std::printf("controller tick        median %.0f us, p99 %.0f us, max %.0f us over %zu ticks "
+              "(wall clock, std::chrono::steady_clock, shared machine)\n",
+              med, p99, mx, tick_us.size());
+  for (EventKind kind : {EventKind::Sagittal, EventKind::Coronal, EventKind::Drop}) {
+    int n = 0;
+    Scalar sp = 0, mp = 0, sv = 0, mv = 0, my = 0, J = 0;
+    for (const EventResult& e : events)
+      if (e.ev.kind == kind) {
+        ++n;
+        J = e.ev.impulse.norm();
+        sp += e.max_pitch_dev;
+        mp = std::max(mp, e.max_pitch_dev);
+        sv += e.max_vx;
+        mv = std::max(mv, e.max_vx);
+        my = std::max(my, e.max_vy);
+      }
+    if (n == 0) continue;
+    std::printf("%-8s x%-2d %5.1f N s  max pitch dev mean %.2f / max %.2f deg, max v_x mean %.3f / max %.3f m/s, "
+                "max |v_y| %.3f m/s\n",
+                to_string(kind), n, J, sp / n * deg, mp * deg, sv / n, mv, my);
+  }
+
+  // --- CSV logs ---------------------------------------------------------------------------------
+  if (!opt.out_dir.empty()) {
+    ::mkdir(opt.out_dir.c_str(), 0755);
+    const std::string base = opt.out_dir + "/" + ctrl->name();
+    if (FILE* f = std::fopen((base + "_log.csv").c_str(), "w")) {
+      std::fprintf(f, "t,px,py,pz,px_ref,py_ref,pz_ref,roll,pitch,yaw,vx,vy,vz");
+      for (const char* pre : {"tau_wbc", "tau_applied"})
+        for (int i = 0; i < 12; ++i)
+          std::fprintf(f, ",%s_%s", pre, model.names[std::size_t(hardware::actuated_body<BipedTree>[std::size_t(i)])]);
+      std::fprintf(f, ",tau_serial_l_ankle_pitch,tau_serial_l_ankle_roll,tau_serial_r_ankle_pitch,tau_serial_r_ankle_roll");
+      std::fprintf(f, ",tick_us,vmax_act,l_foot_x,l_foot_y,l_foot_z,r_foot_x,r_foot_y,r_foot_z,l_fx,l_fy,l_fz,r_fx,r_fy,r_fz,min_lambda_c,status,qp_status,fallback,motor_limit_exceeded,qp_iterations,safe_mode,event\n");
+      for (const LogRow& w : log) {
+        std::fprintf(f, "%.4f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g", w.t, w.p[0], w.p[1], w.p[2],
+                     w.p_ref[0], w.p_ref[1], w.p_ref[2], w.roll, w.pitch, w.yaw, w.vel[0], w.vel[1], w.vel[2]);
+        for (float x : w.tau_wbc) std::fprintf(f, ",%.5g", x);
+        for (float x : w.tau_applied) std::fprintf(f, ",%.5g", x);
+        for (float x : w.tau_serial) std::fprintf(f, ",%.5g", x);
+        std::fprintf(f, ",%.1f,%.4g", w.tick_us, w.vmax_act);
+        for (int sd = 0; sd < 2; ++sd)
+          for (int i = 0; i < 3; ++i) std::fprintf(f, ",%.7g", w.foot[sd][i]);
+        for (int sd = 0; sd < 2; ++sd)
+          for (int i = 0; i < 3; ++i) std::fprintf(f, ",%.5g", w.force[sd][i]);
+        std::fprintf(f, ",%.5g", w.min_lambda_c);
+        std::fprintf(f, ",%d,%d,%d,%d,%d,%d,%d\n", w.status, w.qp_status, w.fallback, w.motor_limit_exceeded,
+                     w.qp_iterations, w.safe_mode, w.event);
+      }
+      std::fclose(f);
+    }
+    if (FILE* f = std::fopen((base + "_events.csv").c_str(), "w")) {
+      std::fprintf(f, "index,kind,t,jx,jy,jz,max_pitch_dev_deg,max_vx,max_abs_vy,max_tick_us,fell\n");
+      for (std::size_t i = 0; i < events.size(); ++i) {
+        const EventResult& e = events[i];
+        std::fprintf(f, "%zu,%s,%.3f,%.4g,%.4g,%.4g,%.4f,%.4f,%.4f,%.1f,%d\n", i + 1, to_string(e.ev.kind), e.ev.t,
+                     e.ev.impulse.x(), e.ev.impulse.y(), e.ev.impulse.z(), e.max_pitch_dev * deg, e.max_vx, e.max_vy,
+                     e.max_tick_us, e.fell ? 1 : 0);
+      }
+      std::fclose(f);
+    }
+    if (FILE* f = std::fopen((base + "_summary.csv").c_str(), "w")) {
+      std::fprintf(f, "controller,fell,t_end,max_pitch_deg,max_roll_deg,max_vx,wbc_limit_ticks,max_tau_ratio,"
+                      "drive_sat_ticks,not_ok_ticks,fallback_ticks,tick_median_us,tick_p99_us,tick_max_us\n");
+      std::fprintf(f, "%s,%d,%.3f,%.4f,%.4f,%.4f,%ld,%.4f,%ld,%ld,%ld,%.1f,%.1f,%.1f\n", ctrl->name(), fell ? 1 : 0,
+                   fell ? t_fall : sched.end, max_pitch * deg, max_roll * deg, max_vx, wbc_limit_ticks, max_tau_ratio,
+                   drive_sat_ticks, qp_failures, fallback_ticks, med, p99, mx);
+      std::fclose(f);
+    }
+    if (FILE* f = std::fopen((opt.out_dir + "/limits.csv").c_str(), "w")) {  // for the plots
+      std::fprintf(f, "joint,limit\n");
+      for (int i = 0; i < 12; ++i)
+        std::fprintf(f, "%s,%.6g\n", model.names[std::size_t(hardware::actuated_body<BipedTree>[std::size_t(i)])],
+                     effort[i]);
+      for (int sd = 0; sd < 2; ++sd) {  // DMC's serial ankle torque box (robots/biped_serial.hpp)
+        const auto box = robots::serialAnkleTorqueBox(robots::bipedAnkleGeometry(sd, model), effort[4]);
+        std::fprintf(f, "%s_ankle_pitch,%.6g\n%s_ankle_roll,%.6g\n", sd == 0 ? "l" : "r", box[0], sd == 0 ? "l" : "r",
+                     box[1]);
+      }
+      std::fclose(f);
+    }
+    std::printf("logs: %s_{log,events,summary}.csv, %s/limits.csv\n", base.c_str(), opt.out_dir.c_str());
+  }
+  return fell ? 1 : 0;
+}

@@ -63,6 +63,7 @@ Checks check(WbcFixture& f, const Vec<39>& q, const Vec<34>& v, const WbcOutput&
 TEST(Wbc, FdSatisfiesTheFullEquationsOfMotionAndLoopConstraints) {
   static WbcFixture f;
   static BipedFdWbc fd(f.model, f.loops);
+  int degraded = 0;
   WorstError eb("FD base rows of eq. 9 [N, N m]"), ep("FD passive rows (eq. 14) [N m]"),
       ea("FD actuated rows vs tau (eq. 16)"), el("FD loop acceleration J_l v̇ - γ (eq. 6)"),
       ec("FD contact acceleration (eq. 17)");
@@ -79,7 +80,9 @@ TEST(Wbc, FdSatisfiesTheFullEquationsOfMotionAndLoopConstraints) {
       for (int s = 0; s < 2; ++s) {
         ref.foot[s].p = f.data.oMi[std::size_t(BipedBodies::foot[s])].p;
       }
-      ASSERT_EQ(fd.tick(q, v, ref, out), wbc::WbcStatus::Ok) << qp::to_string(out.qp_status);
+      const auto st = fd.tick(q, v, ref, out);
+      ASSERT_TRUE(st == wbc::WbcStatus::Ok || st == wbc::WbcStatus::Degraded) << qp::to_string(out.qp_status);
+      degraded += st == wbc::WbcStatus::Degraded;
       const Checks c = check(f, q, v, out, ph);
       eb.add(c.base);
       ep.add(c.passive);
@@ -91,6 +94,8 @@ TEST(Wbc, FdSatisfiesTheFullEquationsOfMotionAndLoopConstraints) {
     for (int i = 0; i < decltype(fd.ds)::NF; ++i) EXPECT_GE(fd.ds.lambda_c[i], -1e-8);
   }
   EXPECT_GE(n, 20);
+  std::printf("[ status   ] FD: %d of %d ticks degraded (a lower level failed)\n", degraded, 4 * n);
+  EXPECT_LE(degraded, n / 5);
   // Level-0 rows hold to the HQP's regularisation bias (eps = 1e-8 on steps of ~1e3 N): tolerances
   // in N, N m and m/s².
   EXPECT_LT(eb.value(), 1e-5);
@@ -103,6 +108,7 @@ TEST(Wbc, FdSatisfiesTheFullEquationsOfMotionAndLoopConstraints) {
 TEST(Wbc, RdHasZeroParallelAccelerationsAndSatisfiesAllButEq6) {
   static WbcFixture f;
   static BipedRdWbc rd(f.model, f.loops);
+  int degraded = 0;
   WorstError eb("RD base rows of eq. 9"), ep("RD passive rows (eq. 14, soft, level 1)"),
       ea("RD actuated rows vs tau"), el("RD loop acceleration violation (eq. 6 dropped)"), ec("RD contacts (eq. 17)");
   int n = 0;
@@ -116,7 +122,9 @@ TEST(Wbc, RdHasZeroParallelAccelerationsAndSatisfiesAllButEq6) {
       auto ref = f.standing(q);
       ref.phase = ph;
       for (int s = 0; s < 2; ++s) ref.foot[s].p = f.data.oMi[std::size_t(BipedBodies::foot[s])].p;
-      ASSERT_EQ(rd.tick(q, v, ref, out), wbc::WbcStatus::Ok);
+      const auto st = rd.tick(q, v, ref, out);
+      ASSERT_TRUE(st == wbc::WbcStatus::Ok || st == wbc::WbcStatus::Degraded) << qp::to_string(out.qp_status);
+      degraded += st == wbc::WbcStatus::Degraded;
       for (int kk : BipedTree::parallel_v) EXPECT_EQ(out.vdot[kk], 0.0);
       const Checks c = check(f, q, v, out, ph);
       eb.add(c.base);
@@ -128,6 +136,8 @@ TEST(Wbc, RdHasZeroParallelAccelerationsAndSatisfiesAllButEq6) {
     }
   }
   EXPECT_GE(n, 20);
+  std::printf("[ status   ] RD: %d of %d ticks degraded (a lower level failed)\n", degraded, 4 * n);
+  EXPECT_LE(degraded, n / 5);
   EXPECT_LT(eb.value(), 1e-5);
   EXPECT_LT(ea.value(), 1e-6);
   EXPECT_LT(ec.value(), 1e-4);

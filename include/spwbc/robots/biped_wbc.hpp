@@ -8,7 +8,10 @@
 /// Each holds one PhaseProblem per contact phase (DS, LS, RS, NS: every size fixed at compile
 /// time, Table V) and picks the phase at run time from the references.
 ///
-/// Safe fallback (WbcOutput::fallback): on non-finite input, a failed HQP or non-finite torques the
+/// A failure of a lower-priority HQP level (>= 1) is not fatal: the tick returns
+/// WbcStatus::Degraded with the torques of the levels above it (level 0 — dynamics, contacts,
+/// torque and friction limits — still holds).
+/// Safe fallback (WbcOutput::fallback): on non-finite input, a failed level 0 or non-finite torques the
 /// tick returns a failure status and the last good torques, held for
 /// WbcSettings::fallback_hold_ticks ticks, then zero torques. Output torques are always finite and
 /// clamped to the motor limits; the caller's joint-level PD (the drives) keeps the robot damped.
@@ -179,7 +182,8 @@ class BipedWbc {
   WbcStatus solvePhase(Pb& pb, const WbcReferences& ref, WbcOutput& out) {
     pb.solve(kin, ref, settings, tau_lo_, tau_hi_, geo_.friction);
     detail::copySolution(pb, kin, out);
-    if (pb.status != qp::QpStatus::Optimal) {
+    const bool degraded = pb.status != qp::QpStatus::Optimal && pb.hqp.failedLevel() >= 1;
+    if (pb.status != qp::QpStatus::Optimal && !degraded) {
       fallback_.apply(out, WbcStatus::QpFailed, settings.fallback_hold_ticks);
       return out.status;
     }
@@ -190,7 +194,7 @@ class BipedWbc {
     out.tau = pb.tau.cwiseMax(tau_lo_).cwiseMin(tau_hi_);
     out.vdot = pb.vdot;
     out.lambda_l = pb.lambda_l;
-    out.status = WbcStatus::Ok;
+    out.status = degraded ? WbcStatus::Degraded : WbcStatus::Ok;
     fallback_.good(out.tau);
     return out.status;
   }
@@ -267,7 +271,8 @@ class BipedDmcT {
   WbcStatus solvePhase(Pb& pb, const Vec<39>& q, const WbcReferences& ref, WbcOutput& out) {
     pb.solve(kin, ref, settings, tau_lo_, tau_hi_, geo_.friction);
     detail::copySolution(pb, kin, out);
-    if (pb.status != qp::QpStatus::Optimal) {
+    const bool degraded = pb.status != qp::QpStatus::Optimal && pb.hqp.failedLevel() >= 1;
+    if (pb.status != qp::QpStatus::Optimal && !degraded) {
       fallback_.apply(out, WbcStatus::QpFailed, settings.fallback_hold_ticks);
       return out.status;
     }
@@ -300,7 +305,7 @@ class BipedDmcT {
         out.vdot(BipedTree::idx_v[std::size_t(kSerialToBiped[i])] + k) = pb.vdot(SerialBipedTree::idx_v[std::size_t(i)] + k);
     }
     out.lambda_l.setZero();
-    out.status = WbcStatus::Ok;
+    out.status = degraded ? WbcStatus::Degraded : WbcStatus::Ok;
     fallback_.good(out.tau.cwiseMax(-motor_hi_).cwiseMin(motor_hi_));
     return out.status;
   }

@@ -7,6 +7,8 @@ namespace spwbc::wbc {
 
 enum class WbcStatus : std::uint8_t {
   Ok,               ///< the HQP solved every level; torques are the solution's (eq. 16)
+  Degraded,         ///< a lower-priority level (>= 1) failed: the torques solve the levels above it,
+                    ///< so level 0 (dynamics, contacts, torque and friction limits) still holds
   NonFiniteInput,   ///< NaN/Inf in the state or the references: fallback torques
   QpFailed,         ///< the HQP returned a failure status at some level: fallback torques
   NonFiniteOutput,  ///< the solution produced non-finite torques (should not happen): fallback
@@ -16,6 +18,7 @@ enum class WbcStatus : std::uint8_t {
 constexpr const char* to_string(WbcStatus s) {
   switch (s) {
     case WbcStatus::Ok: return "ok";
+    case WbcStatus::Degraded: return "degraded";
     case WbcStatus::NonFiniteInput: return "non-finite-input";
     case WbcStatus::QpFailed: return "qp-failed";
     case WbcStatus::NonFiniteOutput: return "non-finite-output";

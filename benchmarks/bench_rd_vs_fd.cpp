@@ -161,11 +161,14 @@ int main(int argc, char** argv) {
   TableReporter rep;
   benchmark::RunSpecifiedBenchmarks(&rep);
 
-  struct Row { const char* ph; int fd_nq, rd_nq; double paper_jdt, paper_fd, paper_rd, paper_speedup; };
-  const Row rows[] = {{"DS", BipedFdWbc::Problem<ContactPhase::DS>::NX, BipedRdWbc::Problem<ContactPhase::DS>::NX, 1.621, 645, 473, 26.66},
-                      {"LS", BipedFdWbc::Problem<ContactPhase::LS>::NX, BipedRdWbc::Problem<ContactPhase::LS>::NX, 1.423, 490, 376, 23.27},
-                      {"RS", BipedFdWbc::Problem<ContactPhase::RS>::NX, BipedRdWbc::Problem<ContactPhase::RS>::NX, 1.423, 490, 376, 23.27},
-                      {"NS", BipedFdWbc::Problem<ContactPhase::NS>::NX, BipedRdWbc::Problem<ContactPhase::NS>::NX, 0.977, 225 / (1 - 0.245), 225, 24.50}};
+  struct Row { const char* ph; int fd_nq, rd_nq, fd_nc; double paper_jdt, paper_fd, paper_rd, paper_speedup; };
+  using FdP = BipedFdWbc;
+  using RdP = BipedRdWbc;
+  const Row rows[] = {
+      {"DS", FdP::Problem<ContactPhase::DS>::NX, RdP::Problem<ContactPhase::DS>::NX, FdP::Problem<ContactPhase::DS>::N_LOOP_ROWS, 1.621, 645, 473, 26.66},
+      {"LS", FdP::Problem<ContactPhase::LS>::NX, RdP::Problem<ContactPhase::LS>::NX, FdP::Problem<ContactPhase::LS>::N_LOOP_ROWS, 1.423, 490, 376, 23.27},
+      {"RS", FdP::Problem<ContactPhase::RS>::NX, RdP::Problem<ContactPhase::RS>::NX, FdP::Problem<ContactPhase::RS>::N_LOOP_ROWS, 1.423, 490, 376, 23.27},
+      {"NS", FdP::Problem<ContactPhase::NS>::NX, RdP::Problem<ContactPhase::NS>::NX, FdP::Problem<ContactPhase::NS>::N_LOOP_ROWS, 0.977, 225 / (1 - 0.245), 225, 24.50}};
   auto get = [&](const std::string& k) { return rep.median_us.count(k) ? rep.median_us[k] : -1.0; };
   std::string md = "| CP | FD n_q | FD n_c | RD n_q | RD n_c | JDT µs | FD QP µs | RD QP µs | QP speed-up % | FD tick µs | RD tick µs | tick speed-up % | DMC tick µs | paper FD / RD QP µs | paper speed-up % |\n"
                    "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
@@ -177,7 +180,7 @@ int main(int argc, char** argv) {
                  rt = get("RD/" + p + "/tick"), dt = get("DMC/" + p + "/tick");
     char line[512];
     std::snprintf(line, sizeof line, "| %s | %d | %d | %d | 0 | %.3f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.0f / %.0f | %.2f |\n",
-                  r.ph, r.fd_nq, p == "NS" ? 0 : 12, r.rd_nq, jdt, fq, rq, 100 * (fq - rq) / fq, ft, rt, 100 * (ft - rt) / ft, dt,
+                  r.ph, r.fd_nq, r.fd_nc, r.rd_nq, jdt, fq, rq, 100 * (fq - rq) / fq, ft, rt, 100 * (ft - rt) / ft, dt,
                   r.paper_fd, r.paper_rd, r.paper_speedup);
     md += line;
     std::snprintf(line, sizeof line,

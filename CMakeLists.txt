@@ -36,6 +36,27 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/spwbcConfig.cmake ${CMAKE_CURRENT_BINA
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/spwbc)
 install(FILES models/biped.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/spwbc/models OPTIONAL)
 
+# MuJoCo 2.2.2 (Debian's libmujoco-dev): the tests' independent reference and the robot of the
+# simulation example. Optional; found once here so every subdirectory sees mujoco::mujoco.
+if(SPWBC_BUILD_TESTS OR SPWBC_BUILD_EXAMPLES)
+  find_package(mujoco CONFIG QUIET)
+  if(mujoco_FOUND)
+    # Debian's package lists the non-existent /usr/include/libqhull_r/ in mujoco::mujoco's include
+    # directories (it belongs to libqhull-dev, and no header there is needed); CMake refuses
+    # imported targets with non-existent include paths, so drop those.
+    get_target_property(_mj_inc mujoco::mujoco INTERFACE_INCLUDE_DIRECTORIES)
+    if(_mj_inc)
+      set(_mj_inc_ok)
+      foreach(_dir IN LISTS _mj_inc)
+        if(EXISTS "${_dir}")
+          list(APPEND _mj_inc_ok "${_dir}")
+        endif()
+      endforeach()
+      set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_mj_inc_ok}")
+    endif()
+  endif()
+endif()
+
 # Warnings used for every target of ours (not propagated to users).
 set(SPWBC_WARNINGS -Wall -Wextra -Werror -Wno-error=deprecated-declarations)
 

@@ -21,22 +21,9 @@ foreach(cxx g++-12 clang++-14)
 endforeach()
 
 # The MuJoCo backend (label `mujoco`), only where MuJoCo is installed.
-find_package(mujoco CONFIG QUIET)
-if(NOT mujoco_FOUND)
+if(NOT TARGET mujoco::mujoco)
   message(STATUS "MuJoCo not found: test_mujoco_backend is not built")
   return()
-endif()
-# Debian's libmujoco-dev 2.2.2 lists the non-existent /usr/include/libqhull_r/ in mujoco::mujoco's
-# include directories (see tests/mujoco/CMakeLists.txt): drop non-existent entries.
-get_target_property(_mj_inc mujoco::mujoco INTERFACE_INCLUDE_DIRECTORIES)
-if(_mj_inc)
-  set(_mj_inc_ok)
-  foreach(_dir IN LISTS _mj_inc)
-    if(EXISTS "${_dir}")
-      list(APPEND _mj_inc_ok "${_dir}")
-    endif()
-  endforeach()
-  set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_mj_inc_ok}")
 endif()
 spwbc_add_gtest(test_mujoco_backend SOURCES test_mujoco_backend.cpp LABELS mujoco LIBS mujoco::mujoco)
 target_include_directories(test_mujoco_backend PRIVATE ${PROJECT_SOURCE_DIR}/examples/sim)

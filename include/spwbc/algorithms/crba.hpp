@@ -9,7 +9,7 @@
 /// World-frame joint Jacobians, as computeJointJacobians) and data.Ycrb (world frame).
 /// Entries of DoFs on different branches are structural zeros: they are zero from Data's
 /// construction and never written.
-#include "spwbc/algorithms/kinematics.hpp"
+#include "spwbc/algorithms/jacobian.hpp"
 
 namespace spwbc {
 
@@ -34,10 +34,8 @@ template <class Tree>
 const Mat<Tree::NV, Tree::NV>& crba(const Model<Tree>& model, Data<Tree>& data, const Vec<Tree::NQ>& q) {
   staticFor<Tree::NB>([&](auto I) {
     constexpr int i = I;
-    using J = typename Tree::template JointAt<i>;
     detail::fkPlacement<Tree, i>(model, data, q);
-    if constexpr (J::NV > 0)
-      actMotionBlock(data.oMi[i], J::subspace(model.axis[i]), data.J.template middleCols<J::NV>(Tree::idx_v[i]));
+    detail::jointJacobianColumns<Tree, i>(model, data);
     data.Ycrb[i] = model.inertia[i].transformed(data.oMi[i]);
   });
   staticForReverse<Tree::NB>([&](auto I) {

@@ -12,16 +12,27 @@
 
 namespace spwbc {
 
+namespace detail {
+/// Columns of data.J for joint i: its motion subspace in the World frame, oX_i S_i (needs data.oMi[i]).
+template <class Tree, int i>
+inline void jointJacobianColumns(const Model<Tree>& model, Data<Tree>& data) {
+  using J = typename Tree::template JointAt<i>;
+  if constexpr (J::NV > 0)
+    actMotionBlock(data.oMi[i], J::subspace(model.axis[i]), data.J.template middleCols<J::NV>(Tree::idx_v[i]));
+}
+/// data.J from the placements already in data.oMi (computeJointJacobians without the FK pass).
+template <class Tree>
+void jointJacobiansFromPlacements(const Model<Tree>& model, Data<Tree>& data) {
+  staticFor<Tree::NB>([&](auto I) { jointJacobianColumns<Tree, I>(model, data); });
+}
+}  // namespace detail
+
 /// data.J (World frame) at configuration q; also runs forwardKinematics(q).
 template <class Tree>
 void computeJointJacobians(const Model<Tree>& model, Data<Tree>& data, const Vec<Tree::NQ>& q) {
   staticFor<Tree::NB>([&](auto I) {
-    constexpr int i = I;
-    using J = typename Tree::template JointAt<i>;
-    detail::fkPlacement<Tree, i>(model, data, q);
-    if constexpr (J::NV > 0) {
-      actMotionBlock(data.oMi[i], J::subspace(model.axis[i]), data.J.template middleCols<J::NV>(Tree::idx_v[i]));
-    }
+    detail::fkPlacement<Tree, I>(model, data, q);
+    detail::jointJacobianColumns<Tree, I>(model, data);
   });
 }
 

@@ -68,35 +68,12 @@ void forwardKinematics(const Model<Tree>& model, Data<Tree>& data, const Vec<Tre
   });
 }
 
-/// Placements, body velocities and body accelerations (data.a, body frame, without gravity).
-template <class Tree>
-void forwardKinematics(const Model<Tree>& model, Data<Tree>& data, const Vec<Tree::NQ>& q, const Vec<Tree::NV>& v,
-                       const Vec<Tree::NV>& a) {
-  staticFor<Tree::NB>([&](auto I) {
-    constexpr int i = I;
-    using J = typename Tree::template JointAt<i>;
-    constexpr int p = Tree::parents[i];
-    detail::fkPlacement<Tree, i>(model, data, q);
-    Motion vi = Motion::Zero(), ai = Motion::Zero();
-    if constexpr (p >= 0) {
-      vi = data.liMi[i].actInvMotion(data.v[p]);
-      ai = data.liMi[i].actInvMotion(data.a[p]);
-    }
-    if constexpr (J::NV > 0) {
-      const Motion vJ = J::motion(model.axis[i], v.template segment<J::NV>(Tree::idx_v[i]));
-      vi += vJ;
-      ai += J::motion(model.axis[i], a.template segment<J::NV>(Tree::idx_v[i])) + crossMotion(vi, vJ);
-    }
-    data.v[i] = vi;
-    data.a[i] = ai;
-  });
-}
-
-/// Body velocities and the accelerations at v̇ = 0 (the bias accelerations from which J̇v is read,
-/// see algorithms/bias_acceleration.hpp).
-template <class Tree>
-void computeBiasAccelerations(const Model<Tree>& model, Data<Tree>& data, const Vec<Tree::NQ>& q,
-                              const Vec<Tree::NV>& v) {
+namespace detail {
+/// Forward pass of placements, velocities and accelerations; WithAcceleration = false is the pass at
+/// v̇ = 0 (the bias accelerations).
+template <bool WithAcceleration, class Tree>
+void fkVelocityAcceleration(const Model<Tree>& model, Data<Tree>& data, const Vec<Tree::NQ>& q,
+                            const Vec<Tree::NV>& v, const Vec<Tree::NV>* a) {
   staticFor<Tree::NB>([&](auto I) {
     constexpr int i = I;
     using J = typename Tree::template JointAt<i>;
@@ -111,10 +88,27 @@ void computeBiasAccelerations(const Model<Tree>& model, Data<Tree>& data, const 
       const Motion vJ = J::motion(model.axis[i], v.template segment<J::NV>(Tree::idx_v[i]));
       vi += vJ;
       ai += crossMotion(vi, vJ);
+      if constexpr (WithAcceleration) ai += J::motion(model.axis[i], a->template segment<J::NV>(Tree::idx_v[i]));
     }
     data.v[i] = vi;
     data.a[i] = ai;
   });
+}
+}  // namespace detail
+
+/// Placements, body velocities and body accelerations (data.a, body frame, without gravity).
+template <class Tree>
+void forwardKinematics(const Model<Tree>& model, Data<Tree>& data, const Vec<Tree::NQ>& q, const Vec<Tree::NV>& v,
+                       const Vec<Tree::NV>& a) {
+  detail::fkVelocityAcceleration<true>(model, data, q, v, &a);
+}
+
+/// Body velocities and the accelerations at v̇ = 0 (the bias accelerations from which J̇v is read,
+/// see algorithms/bias_acceleration.hpp).
+template <class Tree>
+void computeBiasAccelerations(const Model<Tree>& model, Data<Tree>& data, const Vec<Tree::NQ>& q,
+                              const Vec<Tree::NV>& v) {
+  detail::fkVelocityAcceleration<false>(model, data, q, v, nullptr);
 }
 
 /// Placement of a frame rigidly attached to body `body` at `placement` (body frame), in the world.

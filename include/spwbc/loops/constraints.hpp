@@ -143,16 +143,6 @@ void loopJacobianFromFrames(const Data<typename LS::Tree>& data, LoopData<LS>& l
   }
 }
 
-/// data.J from the placements already in data.oMi (computeJointJacobians without the FK pass).
-template <class Tree>
-void jointJacobiansFromPlacements(const Model<Tree>& model, Data<Tree>& data) {
-  staticFor<Tree::NB>([&](auto I) {
-    constexpr int i = I;
-    using J = typename Tree::template JointAt<i>;
-    if constexpr (J::NV > 0)
-      actMotionBlock(data.oMi[i], J::subspace(model.axis[i]), data.J.template middleCols<J::NV>(Tree::idx_v[i]));
-  });
-}
 }  // namespace detail
 
 /// γ = -J̇_l v (eqs. 5-6, "JDT" of Table V) into ld.gamma, so that J_l v̇ = γ keeps the loops

@@ -1,128 +1,129 @@
-// Table V: RD-WBC vs FD-WBC (and DMC) per contact phase. Cases <RD|FD|DMC>/<DS|LS|RS|NS>/<qp|jdt|tick>:
-//   qp   the HQP solve of eq. 11 (task rows of the state already filled), warm-started
-//   jdt  the Jacobian-derivative term of eq. 6, γ = -J̇_l v (FD only: RD drops eq. 6)
-//   tick dynamics + loops + tasks + HQP + torques (the whole controller call)
-// Then prints Table V (sizes, JDT, QP time, RD speed-up) beside the paper's figures and writes it
-// to bench_rd_vs_fd.md and bench_rd_vs_fd.json in the working directory.
+// Table V: RD-WBC vs FD-WBC (and DMC) per contact mode, for every reference robot. Cases
+// <robot>/<RD|FD|DMC>/<mode>/<qp|tick> and <robot>/FD/jdt:
+//   tick    dynamics + loops + tasks + HQP + torques (the whole controller call), consecutive
+//           states of a slow sway/squat: each tick warm-starts from the previous state's solve
+//   qp      the HQP solve alone of tick k+1, warm-started from tick k's solve (what a controller
+//           pays on consecutive ticks: tick k solved and tick k+1's rows filled untimed)
+//   jdt     the Jacobian-derivative term of eq. 6, γ = -J̇_l v (FD only: RD drops eq. 6)
+// Then prints Table V per robot (sizes from the problem types, JDT, QP time, RD speed-up) beside
+// the paper's figures and writes bench_rd_vs_fd.md / .json in the working directory.
 // Run: ./bench_rd_vs_fd --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <cstdio>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "spwbc/robots/biped_stance.hpp"
 #include "spwbc/robots/biped_wbc.hpp"
+#include "spwbc/wbc/hold_references.hpp"
 
 using namespace spwbc;
-using namespace spwbc::robots;
-using wbc::ContactPhase;
 
 namespace {
 constexpr int kStates = 16;
-struct World {
-  BipedModel model = makeBipedModel();
-  BipedLoopModel loops = makeBipedLoopModel(model);
-  BipedData data;
-  BipedLoopData ld;
-  std::vector<Vec<39>> q;
-  std::vector<Vec<34>> v;
-  std::vector<WbcReferences> ref;
-  World() {
-    // a slow sway and squat around the stance, loops closed by the forward solvers
+
+/// A robot under benchmark: its model, states along a slow sway/squat, references, controllers.
+template <class D, class Stack>
+struct Bench {
+  using Tree = typename D::Tree;
+  static constexpr int NQ = Tree::NQ, NV = Tree::NV;
+  template <wbc::Formulation F>
+  using Ctrl = wbc::Wbc<D, F, Stack>;
+  Model<Tree> model;
+  LoopModel<typename D::Loops> loops;
+  wbc::RobotParameters<D> params;
+  Data<Tree> data;
+  LoopData<typename D::Loops> ld;
+  std::vector<Vec<NQ>> q;
+  std::vector<Vec<NV>> v;
+  std::vector<wbc::References<D>> ref;
+  std::unique_ptr<Ctrl<wbc::Formulation::RD>> rd;
+  std::unique_ptr<Ctrl<wbc::Formulation::FD>> fd;
+  std::unique_ptr<Ctrl<wbc::Formulation::DMC>> dmc;
+
+  template <class Stance>
+  Bench(Model<Tree> m, LoopModel<typename D::Loops> l, wbc::RobotParameters<D> p, Stance stance)
+      : model(m), loops(l), params(p) {
+    Vec<NQ> q0;
+    if (!stance(model, loops, q0)) std::fprintf(stderr, "stance failed\n");
     for (int k = 0; k < kStates; ++k) {
       const double t = 2.0 * 3.14159265358979 * k / kStates;
-      Vec<39> qk = bipedStandingConfiguration();
-      qk[2] -= 0.03 + 0.02 * std::sin(t);
+      Vec<NQ> qk = q0;
+      qk[2] -= 0.01 * std::sin(t);
       qk[1] += 0.02 * std::sin(t);
-      for (int s = 0; s < 2; ++s) {
-        const int o = 7 + 16 * s;
-        qk[o + 2] = -0.3 - 0.05 * std::sin(t);  // hip pitch
-        qk[o + 3] = 0.6 + 0.1 * std::sin(t);    // knee
+      for (int i = 0; i < Tree::NV_ACTUATED; ++i) {
+        const int b = Tree::bodyOfV(Tree::actuated_v[std::size_t(i)]);
+        qk[Tree::idx_q[std::size_t(b)]] += 0.03 * std::sin(t + i);
       }
-      Vec<34> vk = Vec<34>::Zero();
+      Vec<NV> vk = Vec<NV>::Zero();
       vk[3] = 0.05 * std::cos(t);
       vk[4] = 0.05 * std::cos(t);
       solveForwardPosition(model, data, loops, ld, qk);
       solveForwardVelocity(model, data, loops, ld, qk, vk);
-      WbcReferences r;
-      r.body.p = qk.head<3>();
-      r.body.p[1] = 0.0;
-      for (int s = 0; s < 2; ++s) r.wrench[s] << 0, 0, 0, 0, 0, 0.5 * 60 * 9.81;
+      wbc::References<D> r = wbc::holdReferences<D>(model, data, params, qk);  // frames where they are
+      r.frame[0].p = q0.template head<3>();  // the body task pulls towards the stance
+      r.frame[0].R.setIdentity();
+      r.q = q0;
       q.push_back(qk);
       v.push_back(vk);
       ref.push_back(r);
     }
+    rd = std::make_unique<Ctrl<wbc::Formulation::RD>>(model, loops, params);
+    fd = std::make_unique<Ctrl<wbc::Formulation::FD>>(model, loops, params);
+    dmc = std::make_unique<Ctrl<wbc::Formulation::DMC>>(model, loops, params);
   }
 };
-World& W() {
-  static World w;
-  return w;
-}
-BipedRdWbc& RD() {
-  static BipedRdWbc c(W().model, W().loops);
-  return c;
-}
-BipedFdWbc& FD() {
-  static BipedFdWbc c(W().model, W().loops);
-  return c;
-}
-BipedDmc& DMC() {
-  static BipedDmc c(W().model);
-  return c;
-}
 
-template <class Ctrl>
-void tickCase(benchmark::State& st, Ctrl& c, ContactPhase ph) {
-  auto& w = W();
-  WbcOutput out;
+template <class C, class Out, class Refs>
+void tickCase(benchmark::State& st, C& c, const std::vector<Vec<C::NQ>>& q, const std::vector<Vec<C::NV>>& v,
+              const std::vector<Refs>& ref, int mode) {
+  Out out;
   std::size_t k = 0;
   for (auto _ : st) {
-    WbcReferences r = w.ref[k];
-    r.phase = ph;
-    c.tick(w.q[k], w.v[k], r, out);
+    Refs r = ref[k];
+    r.mode = mode;
+    c.tick(q[k], v[k], r, out);
     benchmark::DoNotOptimize(out.tau.data());
     k = (k + 1) % kStates;
   }
   st.counters["ok"] = out.status == wbc::WbcStatus::Ok;
 }
 
-template <class Ctrl, class Pb>
-void qpCase(benchmark::State& st, Ctrl& c, Pb& pb, ContactPhase ph) {
-  auto& w = W();
-  WbcOutput out;
-  // fill the problem rows once per state, then time the solves over the cycle of states
-  std::vector<typename Pb::Hqp*> dummy;
+template <int M, class C, class Out, class Refs>
+void qpCase(benchmark::State& st, C& c, const std::vector<Vec<C::NQ>>& q, const std::vector<Vec<C::NV>>& v,
+            const std::vector<Refs>& ref) {
+  Out out;
+  auto& pb = c.template problem<M>();
   std::size_t k = 0;
   for (auto _ : st) {
     st.PauseTiming();
-    WbcReferences r = w.ref[k];
-    r.phase = ph;
-    c.tick(w.q[k], w.v[k], r, out);  // fills and solves; the timed solve below is warm-started
+    Refs r = ref[k];
+    r.mode = M;
+    c.tick(q[k], v[k], r, out);  // tick k: its working sets are the warm start of the timed solve
+    const std::size_t k1 = (k + 1) % kStates;
+    r = ref[k1];
+    r.mode = M;
+    c.prepare(q[k1], v[k1], r);  // tick k+1's rows
     st.ResumeTiming();
     benchmark::DoNotOptimize(pb.hqp.solve(true));
-    k = (k + 1) % kStates;
+    k = k1;
   }
-  st.counters["nx"] = Pb::NX;
+  st.counters["nx"] = C::template Problem<M>::NX;
   st.counters["iters"] = pb.hqp.totalIterations();
 }
 
-void jdtCase(benchmark::State& st) {
-  auto& w = W();
-  auto& c = FD();
-  c.computeKinematics(w.q[0], w.v[0]);
+template <class B>
+void jdtCase(benchmark::State& st, B& b) {
+  auto& c = *b.fd;
+  c.computeKinematics(b.q[0], b.v[0]);
   for (auto _ : st) {
     c.computeJdt();
     benchmark::DoNotOptimize(c.kin.gamma.data());
   }
-}
-
-template <class Ctrl, class Pb>
-void registerPhase(const std::string& name, Ctrl& (*ctrl)(), Pb& (*pb)(), ContactPhase ph) {
-  benchmark::RegisterBenchmark((name + "/" + wbc::to_string(ph) + "/tick").c_str(),
-                               [ctrl, ph](benchmark::State& st) { tickCase(st, ctrl(), ph); })->Unit(benchmark::kMicrosecond);
-  benchmark::RegisterBenchmark((name + "/" + wbc::to_string(ph) + "/qp").c_str(),
-                               [ctrl, pb, ph](benchmark::State& st) { qpCase(st, ctrl(), pb(), ph); })->Unit(benchmark::kMicrosecond);
 }
 
 // Collects the median of every case for the Table V printout.
@@ -131,66 +132,98 @@ class TableReporter : public benchmark::ConsoleReporter {
   std::map<std::string, double> median_us;
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const auto& r : runs) {
-      const std::string n = r.benchmark_name();
       const bool is_median = r.run_type == Run::RT_Aggregate && r.aggregate_name == "median";
       const bool single = r.run_type == Run::RT_Iteration;
-      if (is_median || (single && !median_us.count(r.run_name.str()))) {
+      if (is_median || (single && !median_us.count(r.run_name.str())))
         median_us[r.run_name.str()] = r.GetAdjustedRealTime() * (r.time_unit == benchmark::kMicrosecond ? 1.0 : 1e-3);
-      }
     }
     ConsoleReporter::ReportRuns(runs);
   }
 };
+
+const char* kModeNames[4] = {"DS", "LS", "RS", "NS"};
+
+template <class B>
+void registerRobot(const std::string& robot, B& (*get)()) {
+  using RdC = typename std::remove_reference_t<decltype(*get().rd)>;
+  using FdC = typename std::remove_reference_t<decltype(*get().fd)>;
+  using DmcC = typename std::remove_reference_t<decltype(*get().dmc)>;
+  using Out = typename RdC::Output;
+  using Refs = typename RdC::Refs;
+  staticFor<RdC::NMODES>([&](auto M) {
+    const std::string mn = kModeNames[M];
+    auto reg = [&](const std::string& f, auto ctrl) {
+      benchmark::RegisterBenchmark((robot + "/" + f + "/" + mn + "/tick").c_str(), [ctrl, M](benchmark::State& st) {
+        auto& b = get();
+        tickCase<std::remove_reference_t<decltype(*ctrl(b))>, Out, Refs>(st, *ctrl(b), b.q, b.v, b.ref, M);
+      })->Unit(benchmark::kMicrosecond);
+      benchmark::RegisterBenchmark((robot + "/" + f + "/" + mn + "/qp").c_str(), [ctrl](benchmark::State& st) {
+        auto& b = get();
+        qpCase<M, std::remove_reference_t<decltype(*ctrl(b))>, Out, Refs>(st, *ctrl(b), b.q, b.v, b.ref);
+      })->Unit(benchmark::kMicrosecond);
+    };
+    reg("RD", +[](B& b) -> RdC* { return b.rd.get(); });
+    reg("FD", +[](B& b) -> FdC* { return b.fd.get(); });
+    reg("DMC", +[](B& b) -> DmcC* { return b.dmc.get(); });
+  });
+  benchmark::RegisterBenchmark((robot + "/FD/jdt").c_str(), [](benchmark::State& st) { jdtCase(st, get()); })
+      ->Unit(benchmark::kMicrosecond);
+}
+
+template <class B>
+void tableRows(const std::string& robot, TableReporter& rep, std::string& md, std::string& js) {
+  using RdC = typename std::remove_reference_t<decltype(*std::declval<B&>().rd)>;
+  using FdC = typename std::remove_reference_t<decltype(*std::declval<B&>().fd)>;
+  // the paper's Table V (i7-1195G7, qpOASES): JDT, FD / RD QP µs, speed-up %
+  const double paper[4][4] = {{1.621, 645, 473, 26.66}, {1.423, 490, 376, 23.27}, {1.423, 490, 376, 23.27},
+                              {0.977, 225 / (1 - 0.245), 225, 24.50}};
+  auto get = [&](const std::string& k) { return rep.median_us.count(k) ? rep.median_us[k] : -1.0; };
+  const double jdt = get(robot + "/FD/jdt");
+  staticFor<RdC::NMODES>([&](auto M) {
+    const std::string p = kModeNames[M], pre = robot + "/";
+    const double fq = get(pre + "FD/" + p + "/qp"), rq = get(pre + "RD/" + p + "/qp"), ft = get(pre + "FD/" + p + "/tick"),
+                 rt = get(pre + "RD/" + p + "/tick"), dt = get(pre + "DMC/" + p + "/tick");
+    const int fd_nq = FdC::template Problem<M>::NX, rd_nq = RdC::template Problem<M>::NX;
+    const int fd_nc = FdC::template Problem<M>::N_LOOP_ROWS, rd_nc = RdC::template Problem<M>::N_LOOP_ROWS;
+    char line[640];
+    std::snprintf(line, sizeof line,
+                  "| %s | %s | %d | %d | %d | %d | %.3f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.0f / %.0f | %.2f |\n",
+                  robot.c_str(), p.c_str(), fd_nq, fd_nc, rd_nq, rd_nc, jdt, fq, rq, 100 * (fq - rq) / fq, ft, rt,
+                  100 * (ft - rt) / ft, dt, paper[M][1], paper[M][2], paper[M][3]);
+    md += line;
+    std::snprintf(line, sizeof line,
+                  "  {\"robot\": \"%s\", \"phase\": \"%s\", \"fd_nq\": %d, \"fd_nc\": %d, \"rd_nq\": %d, \"jdt_us\": %.4f, "
+                  "\"fd_qp_us\": %.3f, \"rd_qp_us\": %.3f, \"fd_tick_us\": %.3f, \"rd_tick_us\": %.3f, \"dmc_tick_us\": %.3f},\n",
+                  robot.c_str(), p.c_str(), fd_nq, fd_nc, rd_nq, jdt, fq, rq, ft, rt, dt);
+    js += line;
+  });
+}
+
+using BipedBench = Bench<robots::BipedDescription, robots::BipedStack>;
+BipedBench& biped() {
+  static BipedBench b(robots::makeBipedModel(), robots::makeBipedLoopModel(robots::makeBipedModel()),
+                      robots::bipedParameters(), [](const auto& m, const auto& l, auto& q) {
+                        return robots::bipedCrouchedConfiguration(m, l, q);
+                      });
+  return b;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
-  registerPhase("RD", RD, +[]() -> auto& { return RD().ds; }, ContactPhase::DS);
-  registerPhase("RD", RD, +[]() -> auto& { return RD().ls; }, ContactPhase::LS);
-  registerPhase("RD", RD, +[]() -> auto& { return RD().rs; }, ContactPhase::RS);
-  registerPhase("RD", RD, +[]() -> auto& { return RD().ns; }, ContactPhase::NS);
-  registerPhase("FD", FD, +[]() -> auto& { return FD().ds; }, ContactPhase::DS);
-  registerPhase("FD", FD, +[]() -> auto& { return FD().ls; }, ContactPhase::LS);
-  registerPhase("FD", FD, +[]() -> auto& { return FD().rs; }, ContactPhase::RS);
-  registerPhase("FD", FD, +[]() -> auto& { return FD().ns; }, ContactPhase::NS);
-  registerPhase("DMC", DMC, +[]() -> auto& { return DMC().ds; }, ContactPhase::DS);
-  registerPhase("DMC", DMC, +[]() -> auto& { return DMC().ls; }, ContactPhase::LS);
-  registerPhase("DMC", DMC, +[]() -> auto& { return DMC().rs; }, ContactPhase::RS);
-  registerPhase("DMC", DMC, +[]() -> auto& { return DMC().ns; }, ContactPhase::NS);
-  benchmark::RegisterBenchmark("FD/DS/jdt", jdtCase)->Unit(benchmark::kMicrosecond);
+  registerRobot<BipedBench>("biped", biped);
   TableReporter rep;
   benchmark::RunSpecifiedBenchmarks(&rep);
 
-  struct Row { const char* ph; int fd_nq, rd_nq, fd_nc; double paper_jdt, paper_fd, paper_rd, paper_speedup; };
-  using FdP = BipedFdWbc;
-  using RdP = BipedRdWbc;
-  const Row rows[] = {
-      {"DS", FdP::Problem<ContactPhase::DS>::NX, RdP::Problem<ContactPhase::DS>::NX, FdP::Problem<ContactPhase::DS>::N_LOOP_ROWS, 1.621, 645, 473, 26.66},
-      {"LS", FdP::Problem<ContactPhase::LS>::NX, RdP::Problem<ContactPhase::LS>::NX, FdP::Problem<ContactPhase::LS>::N_LOOP_ROWS, 1.423, 490, 376, 23.27},
-      {"RS", FdP::Problem<ContactPhase::RS>::NX, RdP::Problem<ContactPhase::RS>::NX, FdP::Problem<ContactPhase::RS>::N_LOOP_ROWS, 1.423, 490, 376, 23.27},
-      {"NS", FdP::Problem<ContactPhase::NS>::NX, RdP::Problem<ContactPhase::NS>::NX, FdP::Problem<ContactPhase::NS>::N_LOOP_ROWS, 0.977, 225 / (1 - 0.245), 225, 24.50}};
-  auto get = [&](const std::string& k) { return rep.median_us.count(k) ? rep.median_us[k] : -1.0; };
-  std::string md = "| CP | FD n_q | FD n_c | RD n_q | RD n_c | JDT µs | FD QP µs | RD QP µs | QP speed-up % | FD tick µs | RD tick µs | tick speed-up % | DMC tick µs | paper FD / RD QP µs | paper speed-up % |\n"
-                   "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  std::string md = "| robot | CP | FD n_q | FD n_c | RD n_q | RD n_c | JDT µs | FD QP µs | RD QP µs | QP speed-up % | FD tick µs | "
+                   "RD tick µs | tick speed-up % | DMC tick µs | paper FD / RD QP µs | paper speed-up % |\n"
+                   "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   std::string js = "[\n";
-  const double jdt = get("FD/DS/jdt");
-  for (const auto& r : rows) {
-    const std::string p = r.ph;
-    const double fq = get("FD/" + p + "/qp"), rq = get("RD/" + p + "/qp"), ft = get("FD/" + p + "/tick"),
-                 rt = get("RD/" + p + "/tick"), dt = get("DMC/" + p + "/tick");
-    char line[512];
-    std::snprintf(line, sizeof line, "| %s | %d | %d | %d | 0 | %.3f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.0f / %.0f | %.2f |\n",
-                  r.ph, r.fd_nq, r.fd_nc, r.rd_nq, jdt, fq, rq, 100 * (fq - rq) / fq, ft, rt, 100 * (ft - rt) / ft, dt,
-                  r.paper_fd, r.paper_rd, r.paper_speedup);
-    md += line;
-    std::snprintf(line, sizeof line,
-                  "  {\"phase\": \"%s\", \"fd_nq\": %d, \"rd_nq\": %d, \"jdt_us\": %.4f, \"fd_qp_us\": %.3f, \"rd_qp_us\": %.3f, "
-                  "\"fd_tick_us\": %.3f, \"rd_tick_us\": %.3f, \"dmc_tick_us\": %.3f}%s\n",
-                  r.ph, r.fd_nq, r.rd_nq, jdt, fq, rq, ft, rt, dt, p == "NS" ? "" : ",");
-    js += line;
-  }
+  tableRows<BipedBench>("biped", rep, md, js);
+  if (js.size() > 2) js.erase(js.size() - 2, 1);  // the last comma
   js += "]\n";
-  std::printf("\nTable V (medians; paper: i7-1195G7, qpOASES, JDT %.3f/%.3f/%.3f µs for DS/LS/NS)\n%s", 1.621, 1.423, 0.977, md.c_str());
+  std::printf("\nTable V (medians; paper: i7-1195G7, qpOASES, JDT %.3f/%.3f/%.3f µs for DS/LS/NS)\n%s", 1.621, 1.423,
+              0.977, md.c_str());
   if (FILE* f = std::fopen("bench_rd_vs_fd.md", "w")) { std::fputs(md.c_str(), f); std::fclose(f); }
   if (FILE* f = std::fopen("bench_rd_vs_fd.json", "w")) { std::fputs(js.c_str(), f); std::fclose(f); }
   benchmark::Shutdown();

@@ -12,13 +12,27 @@ target_include_directories(spwbc_sim INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(spwbc_sim INTERFACE spwbc::spwbc mujoco::mujoco)
 target_compile_definitions(spwbc_sim INTERFACE SPWBC_BIPED_MJCF="${PROJECT_SOURCE_DIR}/models/biped.xml")
 
-# The example biped_sim (issue 6): standing, sway / squat tracking and the paper's ball
-# disturbances under RD-WBC, FD-WBC or DMC. Each controller type is compiled in its own
-# translation unit (a few minutes of compiler time each): they build in parallel, and an edit of
-# biped_sim.cpp does not recompile them.
-add_library(biped_sim_controllers STATIC controller_rd.cpp controller_fd.cpp controller_dmc.cpp)
+# The example biped_sim: standing, sway / squat tracking and the paper's ball disturbances under
+# RD-WBC, FD-WBC or DMC, for each reference robot. Each (robot, formulation) controller is compiled
+# in its own translation unit from controller.cpp (one wbc::Wbc type instantiates one HQP per
+# contact mode): they build in parallel, and an edit of biped_sim.cpp does not recompile them.
+set(SPWBC_SIM_PAIRS biped:RD:rd biped:FD:fd biped:DMC:dmc)
+set(_objs)
+foreach(_pair ${SPWBC_SIM_PAIRS})
+  string(REPLACE ":" ";" _p ${_pair})
+  list(GET _p 0 _robot)
+  list(GET _p 1 _form)
+  list(GET _p 2 _name)
+  add_library(sim_controller_${_robot}_${_name} OBJECT controller.cpp)
+  target_link_libraries(sim_controller_${_robot}_${_name} PRIVATE spwbc::spwbc)
+  target_include_directories(sim_controller_${_robot}_${_name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(sim_controller_${_robot}_${_name} PRIVATE SPWBC_SIM_ROBOT=${_robot}
+    SPWBC_SIM_FORMULATION=${_form} SPWBC_SIM_NAME="${_name}" SPWBC_BIPED_MJCF="${PROJECT_SOURCE_DIR}/models/biped.xml")
+  target_compile_options(sim_controller_${_robot}_${_name} PRIVATE ${SPWBC_WARNINGS})
+  list(APPEND _objs $<TARGET_OBJECTS:sim_controller_${_robot}_${_name}>)
+endforeach()
+add_library(biped_sim_controllers STATIC ${_objs})
 target_link_libraries(biped_sim_controllers PUBLIC spwbc::spwbc)
-target_compile_options(biped_sim_controllers PRIVATE ${SPWBC_WARNINGS})
 add_executable(biped_sim biped_sim.cpp)
 target_link_libraries(biped_sim PRIVATE spwbc_sim biped_sim_controllers)
 target_compile_options(biped_sim PRIVATE ${SPWBC_WARNINGS})

@@ -1,25 +1,28 @@
 /// @file biped_sim.cpp
-/// The reference biped in MuJoCo under RD-WBC, FD-WBC or DMC (issue 6, Sec. V of the paper):
+/// A reference robot (the biped, or the humanoid: --robot) in MuJoCo under RD-WBC, FD-WBC or DMC
+/// (Sec. V of the paper), all three from the one controller template wbc::Wbc:
 /// standing from the bent-knee stance, a body sway (±3 cm in y, 0.5 Hz) and a squat (±3 cm in z,
 /// 0.5 Hz) tracked through eq. 18's PD law, then the paper's disturbances as equivalent impulses
 /// (mujoco_backend.hpp): a 2 kg ball at 5 m/s from the sagittal and from the coronal side
 /// (Fig. 7) and a 5 kg ball released from a fixed height, 20 times (Fig. 9). Prints a summary and
 /// writes CSV logs (scripts/plot_sim.py turns them into the plots of docs/simulation.md).
 ///
-///   biped_sim [--controller rd|fd|dmc] [--duration S] [--out DIR] [--no-disturbances] [--quick]
-///             [--drop-height M]
+///   biped_sim [--robot biped|humanoid] [--controller rd|fd|dmc] [--duration S] [--out DIR]
+///             [--no-disturbances] [--quick] [--drop-height M]
 ///
 /// Exit code: 0 the robot stayed up, 1 it fell, 2 set-up error.
 ///
-/// The loop (1 kHz): backend.read() → SafetySupervisor (reading checks) → updateBipedState
+/// The loop (1 kHz): backend.read() → SafetySupervisor (reading checks) → updateState
 /// (actuated joints from the reading, passive joints by the loop forward solvers, base from
 /// ground truth) → references → controller tick → JointCommand → backend.write + step.
 /// Everything the loop touches is allocated at start-up (logs reserved up front).
 #include <mujoco_backend.hpp>
 #include <sim_controllers.hpp>
+#include <sim_robots.hpp>
 
 #include <spwbc/hardware/hardware.hpp>
-#include <spwbc/robots/biped_stance.hpp>
+#include <spwbc/wbc/hold_references.hpp>
+#include <spwbc/wbc/serial_model.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -32,7 +35,6 @@
 #include <vector>
 
 using namespace spwbc;
-using robots::BipedTree;
 
 namespace {
 
@@ -43,6 +45,7 @@ constexpr Scalar kPi = std::numbers::pi;
 // Options and the schedule.
 
 struct Options {
+  std::string robot = "biped";
   std::string controller = "rd";
   std::string out_dir;  // empty: no CSV
   Scalar duration = -1;  // < 0: the whole schedule
@@ -150,14 +153,24 @@ void fadedSine(Scalar t, Scalar t0, Scalar t1, Scalar A, Scalar f, Scalar& y, Sc
 // ----------------------------------------------------------------------------------------------
 // Logs (preallocated).
 
+constexpr int kMaxAct = 32;
+
+/// The MuJoCo backend of each robot.
+template <class R>
+struct BackendOf;
+template <>
+struct BackendOf<sim::bipedRobot> {
+  using type = sim::MujocoBackend;
+};
+
 struct LogRow {
   float t;
   float p[3], p_ref[3];
   float roll, pitch, yaw;
   float vel[3];            // pelvis linear velocity, world [m/s]
-  float tau_wbc[12];       // controller torques (DMC: unclamped mapped motor torques)
-  float tau_applied[12];   // drive torques at the last substep (clamped to the limits)
-  float tau_serial[4];     // DMC: serial ankle torques (l pitch, l roll, r pitch, r roll)
+  float tau_wbc[kMaxAct];      // the solution's motor torques before clamping (tau_unclamped)
+  float tau_applied[kMaxAct];  // drive torques at the last substep (clamped to the limits)
+  float tau_serial[kMaxAct];   // DMC: serial torques of the loop-driven joints (ankle pitch / roll, knees)
   float tick_us;           // controller tick wall time
   float vmax_act;          // max |v| over the actuated joints (reading) [rad/s]
   float foot[2][3];        // foot (ankle-roll body) origins, world [m] (MuJoCo)
@@ -194,6 +207,7 @@ bool parse(int argc, char** argv, Options& o) {
       return argv[++i];
     };
     if (a == "--controller") o.controller = next("rd|fd|dmc");
+    else if (a == "--robot") o.robot = next("biped|humanoid");
     else if (a == "--duration") o.duration = std::atof(next("seconds"));
     else if (a == "--out") o.out_dir = next("a directory");
     else if (a == "--no-disturbances") o.disturbances = false;
@@ -206,7 +220,7 @@ bool parse(int argc, char** argv, Options& o) {
         return false;
     }
     else if (a == "-h" || a == "--help") {
-      std::puts("biped_sim [--controller rd|fd|dmc] [--duration S] [--out DIR] [--no-disturbances] [--quick]\n"
+      std::puts("biped_sim [--robot biped|humanoid] [--controller rd|fd|dmc] [--duration S] [--out DIR] [--no-disturbances] [--quick]\n"
                 "          [--drop-height M] [--body-gains KP_LIN,KD_LIN,KP_ANG,KD_ANG] [--floor-friction MU]");
       std::exit(0);
     } else {
@@ -217,39 +231,36 @@ bool parse(int argc, char** argv, Options& o) {
   return o.controller == "rd" || o.controller == "fd" || o.controller == "dmc";
 }
 
-/// Gains of the body task (eq. 18), the same for the three controllers; the weights stay
-/// WbcSettings' defaults.
-void tune(wbc::WbcSettings& s, const Scalar g[4]) {
-  s.body_gains.kp_lin.setConstant(g[0]);
-  s.body_gains.kd_lin.setConstant(g[1]);
-  s.body_gains.kp_ang.setConstant(g[2]);
-  s.body_gains.kd_ang.setConstant(g[3]);
+/// Gains of the body task (eq. 18), the same for the three controllers; the weights stay the
+/// tasks' defaults.
+wbc::PdGains bodyGains(const Scalar g[4]) {
+  return {Vector3::Constant(g[2]), Vector3::Constant(g[3]), Vector3::Constant(g[0]), Vector3::Constant(g[1])};
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  Options opt;
-  if (!parse(argc, argv, opt)) {
-    std::fprintf(stderr, "usage: biped_sim [--controller rd|fd|dmc] [--duration S] [--out DIR] [--no-disturbances] "
-                         "[--quick] [--drop-height M]\n");
-    return 2;
-  }
+template <class R>
+int run(const Options& opt) {
+  using D = typename R::Description;
+  using Tree = typename D::Tree;
+  using Loops = typename D::Loops;
+  constexpr int NA = Tree::NV_ACTUATED, NQ = Tree::NQ, NV = Tree::NV;
+  static_assert(NA <= kMaxAct);
+  using Map = wbc::MechanismMap<Loops>;
   const Schedule sched = makeSchedule(opt);
 
   // --- Start-up (allocations allowed) -----------------------------------------------------------
-  const robots::BipedModel model = robots::makeBipedModel();
-  const robots::BipedLoopModel loops = robots::makeBipedLoopModel(model);
-  static robots::BipedData data;
-  static robots::BipedLoopData ld;
-  Vec<39> q0;
-  if (!robots::bipedCrouchedConfiguration(model, loops, q0)) {
-    std::fprintf(stderr, "bipedCrouchedConfiguration failed\n");
+  const Model<Tree> model = R::model();
+  const LoopModel<Loops> loops = R::loops(model);
+  const wbc::RobotParameters<D> params = R::parameters();
+  static Data<Tree> data;
+  static LoopData<Loops> ld;
+  Vec<NQ> q0;
+  if (!R::stance(model, loops, q0)) {
+    std::fprintf(stderr, "%s: the start pose failed\n", R::name);
     return 2;
   }
-  const Vec<34> v0 = Vec<34>::Zero();
+  const Vec<NV> v0 = Vec<NV>::Zero();
 
-  sim::MujocoBackend robot(SPWBC_BIPED_MJCF);
+  typename BackendOf<R>::type robot(R::mjcf);
   if (!robot.ok()) {
     std::fprintf(stderr, "%s\n", robot.error().c_str());
     return 2;
@@ -265,37 +276,27 @@ int main(int argc, char** argv) {
   }
   robot.resetTo(q0, v0);
 
-  std::unique_ptr<sim::SimController> ctrl;
-  if (opt.controller == "rd") ctrl = sim::makeRdController(model, loops);
-  else if (opt.controller == "fd") ctrl = sim::makeFdController(model, loops);
-  else ctrl = sim::makeDmcController(model);
-  tune(ctrl->settings(), opt.body_gains);
+  auto ctrl = sim::makeController<R>(opt.controller.c_str(), model, loops, params);
+  if (!ctrl) {
+    std::fprintf(stderr, "controller %s for %s not compiled in\n", opt.controller.c_str(), R::name);
+    return 2;
+  }
+  ctrl->setBodyGains(bodyGains(opt.body_gains));
 
-  hardware::SafetySupervisor<hardware::kBipedNumActuated> safety(hardware::safetyConfig(model, 2.0));
-  const Vec<12> effort = robot.effortLimits();
+  hardware::SafetySupervisor<NA> safety(hardware::safetyConfig(model, 2.0));
+  const Vec<NA> effort = robot.effortLimits();
 
   // Low-level command gains (the drives, every 0.5 ms substep): the WBC torque is feed-forward;
   // q_des / v_des are the WBC's motion predicted one tick ahead (q + v dt + ½ v̇* dt², v + v̇* dt),
   // so the PD only resists deviations from the commanded motion within a tick. Small gains: the
   // WBC stays in charge.
-  Vec<12> kp, kd;
-  for (int i = 0; i < 12; ++i) {
-    const bool motor = (i % 6) >= 4;
-    kp[i] = motor ? 10.0 : 30.0;
-    kd[i] = motor ? 0.3 : 1.0;
-  }
+  Vec<NA> kp, kd;
+  sim::driveGains<Tree>(kp, kd);
 
   // References: the pelvis at the start pose, upright; feet where they start; half the weight per foot.
-  forwardKinematics(model, data, q0);
-  wbc::WbcReferences ref;
-  ref.phase = wbc::ContactPhase::DS;
-  ref.body.R = Matrix3::Identity();
+  wbc::References<D> ref = wbc::holdReferences<D>(model, data, params, q0);  // mode 0: all contacts closed
+  ref.frame[R::pelvis_frame].R = Matrix3::Identity();
   const Vector3 p0 = q0.head<3>();
-  for (int s = 0; s < 2; ++s) {
-    ref.foot[s].R = data.oMi[std::size_t(robots::BipedBodies::foot[s])].R;
-    ref.foot[s].p = data.oMi[std::size_t(robots::BipedBodies::foot[s])].p;
-    ref.wrench[s] << 0, 0, 0, 0, 0, 0.5 * model.totalMass() * kG;
-  }
 
   const long n_ticks = long(std::lround(sched.end / robot.period()));
   std::vector<LogRow> log;
@@ -307,10 +308,10 @@ int main(int argc, char** argv) {
   std::vector<long> event_tick;
   for (const Event& e : sched.events) event_tick.push_back(long(std::lround(e.t / robot.period())));
 
-  Vec<39> q = q0;
-  Vec<34> v = v0;
-  robots::WbcOutput out;
-  hardware::JointCommand cmd;
+  Vec<NQ> q = q0;
+  Vec<NV> v = v0;
+  wbc::WbcOutput<D> out;
+  hardware::JointCommandT<NA> cmd;
   std::size_t next_event = 0;
   long negative_lambda_ticks = 0;
   Scalar min_lambda = 0;
@@ -321,16 +322,27 @@ int main(int argc, char** argv) {
   Scalar t_fall = -1, t_safe = -1;
   const Scalar dt = robot.period();
 
-  std::printf("biped_sim: controller %s, %.1f s, %zu disturbances, drop height %.2f m\n", ctrl->name(), sched.end,
+  std::printf("biped_sim: %s, controller %s, %.1f s, %zu disturbances, drop height %.2f m\n", R::name, ctrl->name(), sched.end,
               sched.events.size(), opt.drop_height);
+
+  // position of each loop-driven serial joint in the serial model's actuated order (DMC's tau_serial)
+  using STree = wbc::SerialTree_t<Loops>;
+  std::array<int, std::size_t(Map::NS)> serial_driven_pos{};
+  for (int k = 0; k < Map::NS; ++k) {
+    const int kv = Map::serial_v[std::size_t(k)], b = Tree::bodyOfV(kv);
+    const int sb = wbc::SerialTree<Loops>::full_to_serial[std::size_t(b)];
+    const int ks = STree::idx_v[std::size_t(sb)] + kv - Tree::idx_v[std::size_t(b)];
+    for (int i = 0; i < STree::NV_ACTUATED; ++i)
+      if (STree::actuated_v[std::size_t(i)] == ks) serial_driven_pos[std::size_t(k)] = i;
+  }
 
   // --- The control loop -------------------------------------------------------------------------
   for (long k = 0; k < n_ticks; ++k) {
     const Scalar t = k * dt;
-    const hardware::RobotReading r = robot.read();
+    const hardware::RobotReadingT<NA> r = robot.read();
     safety.onReading(r);
     if (!safety.engaged()) {
-      const auto su = hardware::updateBipedState(model, data, loops, ld, r, q, v);
+      const auto su = hardware::updateState<Loops>(model, data, loops, ld, r, q, v);
       if (!su.ok()) {
         ++state_failures;
         if (su.status == hardware::StateUpdateStatus::PositionSolverFailed ||
@@ -343,9 +355,10 @@ int main(int argc, char** argv) {
     Scalar y, dy, ddy, z, dz, ddz;
     fadedSine(t, sched.sway_begin, sched.sway_end, sched.amplitude, sched.frequency, y, dy, ddy);
     fadedSine(t, sched.squat_begin, sched.squat_end, sched.amplitude, sched.frequency, z, dz, ddz);
-    ref.body.p = p0 + Vector3(0, y, z);
-    ref.body.twist << 0, 0, 0, 0, dy, dz;
-    ref.body.accel << 0, 0, 0, 0, ddy, ddz;
+    auto& body_ref = ref.frame[R::pelvis_frame];
+    body_ref.p = p0 + Vector3(0, y, z);
+    body_ref.twist << 0, 0, 0, 0, dy, dz;
+    body_ref.accel << 0, 0, 0, 0, ddy, ddz;
 
     float us = 0;
     if (!safety.engaged()) {
@@ -363,9 +376,9 @@ int main(int argc, char** argv) {
       if (out.fallback) ++fallback_ticks;
       if (ctrl->minContactCoefficient() < -1e-6) ++negative_lambda_ticks;
       min_lambda = std::min(min_lambda, ctrl->minContactCoefficient());
-      if ((out.tau.cwiseAbs() - effort).maxCoeff() > 1e-9) ++wbc_limit_ticks;
-      for (int i = 0; i < 12; ++i) {
-        const int iv = BipedTree::actuated_v[std::size_t(i)];
+      if (out.limit_exceeded) ++wbc_limit_ticks;
+      for (int i = 0; i < NA; ++i) {
+        const int iv = Tree::actuated_v[std::size_t(i)];
         const Scalar qa = r.q_act[i], va = r.v_act[i], a = out.fallback ? 0 : out.vdot[iv];
         cmd.tau_ff[i] = out.tau[i];
         cmd.q_des[i] = qa + va * dt + 0.5 * a * dt * dt;
@@ -380,7 +393,7 @@ int main(int argc, char** argv) {
     if (next_event < sched.events.size() && k == event_tick[next_event]) {
       const Event& e = sched.events[next_event];
       const Vector3* pt = e.at_com ? nullptr : &e.point;
-      robot.applyImpulse(robots::BipedBodies::pelvis, e.impulse, 0.01, pt);
+      robot.applyImpulse(R::pelvis_body, e.impulse, 0.01, pt);
       EventResult er;
       er.ev = e;
       const Matrix3 R = Quaternion(r.base_pose[6], r.base_pose[3], r.base_pose[4], r.base_pose[5]).toRotationMatrix();
@@ -391,7 +404,7 @@ int main(int argc, char** argv) {
     robot.step();
 
     // Log the state after the step (true state: ground truth of the backend).
-    const hardware::RobotReading& s = robot.read();
+    const hardware::RobotReadingT<NA>& s = robot.read();
     const Matrix3 R = Quaternion(s.base_pose[6], s.base_pose[3], s.base_pose[4], s.base_pose[5]).toRotationMatrix();
     const Vector3 vel = R * s.base_twist.tail<3>();
     const Scalar pitch = std::asin(std::clamp(-R(2, 0), Scalar(-1), Scalar(1)));
@@ -400,25 +413,22 @@ int main(int argc, char** argv) {
     row.t = float(t + dt);
     for (int i = 0; i < 3; ++i) {
       row.p[i] = float(s.base_pose[i]);
-      row.p_ref[i] = float(ref.body.p[i]);
+      row.p_ref[i] = float(ref.frame[R::pelvis_frame].p[i]);
       row.vel[i] = float(vel[i]);
     }
     row.roll = float(roll);
     row.pitch = float(pitch);
     row.yaw = float(yaw);
-    const Vec<12>& applied = robot.lastTorque();
+    const auto& applied = robot.lastTorque();
     bool sat = false;
-    for (int i = 0; i < 12; ++i) {
-      row.tau_wbc[i] = float(out.tau[i]);
+    for (int i = 0; i < NA; ++i) {
+      row.tau_wbc[i] = float(out.tau_unclamped[i]);
       row.tau_applied[i] = float(applied[i]);
       sat = sat || std::abs(applied[i]) >= effort[i] - 1e-9;
-      max_tau_ratio = std::max(max_tau_ratio, std::abs(out.tau[i]) / effort[i]);
+      max_tau_ratio = std::max(max_tau_ratio, std::abs(out.tau_unclamped[i]) / effort[i]);
     }
     if (sat) ++drive_sat_ticks;
-    row.tau_serial[0] = float(out.tau_serial[4]);
-    row.tau_serial[1] = float(out.tau_serial[5]);
-    row.tau_serial[2] = float(out.tau_serial[10]);
-    row.tau_serial[3] = float(out.tau_serial[11]);
+    for (int k = 0; k < Map::NS; ++k) row.tau_serial[k] = float(out.tau_serial[serial_driven_pos[std::size_t(k)]]);
     row.tick_us = us;
     row.min_lambda_c = float(ctrl->minContactCoefficient());
     row.vmax_act = float(s.v_act.cwiseAbs().maxCoeff());
@@ -426,11 +436,11 @@ int main(int argc, char** argv) {
       for (int i = 0; i < 3; ++i) row.force[sd][i] = float(out.wrench[sd][3 + i]);
     for (int sd = 0; sd < 2; ++sd)
       for (int i = 0; i < 3; ++i)
-        row.foot[sd][i] = float(robot.mjDataPtr()->xpos[3 * robot.mjBody(robots::BipedBodies::foot[sd]) + i]);
+        row.foot[sd][i] = float(robot.mjDataPtr()->xpos[3 * robot.mjBody(R::foot_body[sd]) + i]);
     row.status = int(out.status);
     row.qp_status = int(out.qp_status);
     row.fallback = out.fallback ? 1 : 0;
-    row.motor_limit_exceeded = ctrl->motorLimitExceeded() ? 1 : 0;
+    row.motor_limit_exceeded = out.limit_exceeded ? 1 : 0;
     row.qp_iterations = out.qp_iterations;
     row.safe_mode = safety.engaged() ? 1 : 0;
     row.event = next_event > 0 && k == event_tick[next_event - 1] ? int(next_event) : 0;
@@ -440,8 +450,8 @@ int main(int argc, char** argv) {
     max_roll = std::max(max_roll, std::abs(roll));
     max_vx = std::max(max_vx, vel.x());
     if (next_event == 0) {  // tracking error before the disturbances
-      max_track_y = std::max(max_track_y, std::abs(s.base_pose[1] - ref.body.p.y()));
-      max_track_z = std::max(max_track_z, std::abs(s.base_pose[2] - ref.body.p.z()));
+      max_track_y = std::max(max_track_y, std::abs(s.base_pose[1] - ref.frame[R::pelvis_frame].p.y()));
+      max_track_z = std::max(max_track_z, std::abs(s.base_pose[2] - ref.frame[R::pelvis_frame].p.z()));
     }
     if (!events.empty()) {
       EventResult& er = events.back();
@@ -463,7 +473,7 @@ int main(int argc, char** argv) {
   constexpr Scalar deg = 180 / kPi;
   const double med = percentile(tick_us, 0.5), p99 = percentile(tick_us, 0.99),
                mx = tick_us.empty() ? 0 : *std::max_element(tick_us.begin(), tick_us.end());
-  std::printf("\n== summary: %s ==\n", ctrl->name());
+  std::printf("\n== summary: %s %s ==\n", R::name, ctrl->name());
   if (fell) std::printf("result                 FELL at t = %.3f s\n", t_fall);
   else std::printf("result                 stayed up (%.1f s simulated)\n", sched.end);
   std::printf("max |pitch|            %.2f deg   max |roll| %.2f deg\n", max_pitch * deg, max_roll * deg);
@@ -507,20 +517,21 @@ int main(int argc, char** argv) {
   // --- CSV logs ---------------------------------------------------------------------------------
   if (!opt.out_dir.empty()) {
     ::mkdir(opt.out_dir.c_str(), 0755);
-    const std::string base = opt.out_dir + "/" + ctrl->name();
+    const std::string base = opt.out_dir + "/" + (std::string(R::name) == "biped" ? "" : std::string(R::name) + "_") + ctrl->name();
     if (FILE* f = std::fopen((base + "_log.csv").c_str(), "w")) {
       std::fprintf(f, "t,px,py,pz,px_ref,py_ref,pz_ref,roll,pitch,yaw,vx,vy,vz");
       for (const char* pre : {"tau_wbc", "tau_applied"})
-        for (int i = 0; i < 12; ++i)
-          std::fprintf(f, ",%s_%s", pre, model.names[std::size_t(hardware::actuated_body<BipedTree>[std::size_t(i)])]);
-      std::fprintf(f, ",tau_serial_l_ankle_pitch,tau_serial_l_ankle_roll,tau_serial_r_ankle_pitch,tau_serial_r_ankle_roll");
+        for (int i = 0; i < NA; ++i)
+          std::fprintf(f, ",%s_%s", pre, model.names[std::size_t(hardware::actuated_body<Tree>[std::size_t(i)])]);
+      for (int k = 0; k < Map::NS; ++k)
+        std::fprintf(f, ",tau_serial_%s", model.names[std::size_t(Tree::bodyOfV(Map::serial_v[std::size_t(k)]))]);
       std::fprintf(f, ",tick_us,vmax_act,l_foot_x,l_foot_y,l_foot_z,r_foot_x,r_foot_y,r_foot_z,l_fx,l_fy,l_fz,r_fx,r_fy,r_fz,min_lambda_c,status,qp_status,fallback,motor_limit_exceeded,qp_iterations,safe_mode,event\n");
       for (const LogRow& w : log) {
         std::fprintf(f, "%.4f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g", w.t, w.p[0], w.p[1], w.p[2],
                      w.p_ref[0], w.p_ref[1], w.p_ref[2], w.roll, w.pitch, w.yaw, w.vel[0], w.vel[1], w.vel[2]);
-        for (float x : w.tau_wbc) std::fprintf(f, ",%.5g", x);
-        for (float x : w.tau_applied) std::fprintf(f, ",%.5g", x);
-        for (float x : w.tau_serial) std::fprintf(f, ",%.5g", x);
+        for (int i = 0; i < NA; ++i) std::fprintf(f, ",%.5g", w.tau_wbc[i]);
+        for (int i = 0; i < NA; ++i) std::fprintf(f, ",%.5g", w.tau_applied[i]);
+        for (int k = 0; k < Map::NS; ++k) std::fprintf(f, ",%.5g", w.tau_serial[k]);
         std::fprintf(f, ",%.1f,%.4g", w.tick_us, w.vmax_act);
         for (int sd = 0; sd < 2; ++sd)
           for (int i = 0; i < 3; ++i) std::fprintf(f, ",%.7g", w.foot[sd][i]);
@@ -552,17 +563,35 @@ int main(int argc, char** argv) {
     }
     if (FILE* f = std::fopen((opt.out_dir + "/limits.csv").c_str(), "w")) {  // for the plots
       std::fprintf(f, "joint,limit\n");
-      for (int i = 0; i < 12; ++i)
-        std::fprintf(f, "%s,%.6g\n", model.names[std::size_t(hardware::actuated_body<BipedTree>[std::size_t(i)])],
+      for (int i = 0; i < NA; ++i)
+        std::fprintf(f, "%s,%.6g\n", model.names[std::size_t(hardware::actuated_body<Tree>[std::size_t(i)])],
                      effort[i]);
-      for (int sd = 0; sd < 2; ++sd) {  // DMC's serial ankle torque box (robots/biped_serial.hpp)
-        const auto box = robots::serialAnkleTorqueBox(robots::bipedAnkleGeometry(sd, model), effort[4]);
-        std::fprintf(f, "%s_ankle_pitch,%.6g\n%s_ankle_roll,%.6g\n", sd == 0 ? "l" : "r", box[0], sd == 0 ? "l" : "r",
-                     box[1]);
-      }
+      // DMC's serial torque box of the loop-driven joints (wbc/serial_model.hpp)
+      static Model<wbc::SerialTree_t<Loops>> serial;
+      if (wbc::makeSerialModel<D>(model, loops, data, ld, neutral(model), serial))
+        for (int k = 0; k < Map::NS; ++k) {
+          const int kv = Map::serial_v[std::size_t(k)], b = Tree::bodyOfV(kv);
+          const int sb = wbc::SerialTree<Loops>::full_to_serial[std::size_t(b)];
+          std::fprintf(f, "%s,%.6g\n", model.names[std::size_t(b)],
+                       serial.effortLimit[wbc::SerialTree_t<Loops>::idx_v[std::size_t(sb)] + kv - Tree::idx_v[std::size_t(b)]]);
+        }
       std::fclose(f);
     }
     std::printf("logs: %s_{log,events,summary}.csv, %s/limits.csv\n", base.c_str(), opt.out_dir.c_str());
   }
   return fell ? 1 : 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options opt;
+  if (!parse(argc, argv, opt)) {
+    std::fprintf(stderr, "usage: biped_sim [--robot biped|humanoid] [--controller rd|fd|dmc] [--duration S] [--out DIR] "
+                         "[--no-disturbances] [--quick] [--drop-height M]\n");
+    return 2;
+  }
+  if (opt.robot == "biped") return run<sim::bipedRobot>(opt);
+  std::fprintf(stderr, "unknown robot %s\n", opt.robot.c_str());
+  return 2;
 }

@@ -1,37 +1,69 @@
 #pragma once
 /// @file sim_controllers.hpp
-/// A small run-time interface over the three controllers of robots/biped_wbc.hpp for the example
-/// biped_sim. Each controller is instantiated in its own translation unit (controller_rd.cpp,
-/// controller_fd.cpp, controller_dmc.cpp): one controller type instantiates four HQPs and takes
-/// minutes of compiler time, so they compile in parallel and an edit of biped_sim.cpp does not
-/// recompile them. A virtual interface is fine here (example code; not in include/).
-#include <spwbc/robots/biped_wbc.hpp>
+/// A small run-time interface over the controllers wbc::Wbc<D, F, Stack> for the simulation
+/// example. Each (robot, formulation) pair is instantiated in its own translation unit
+/// (controller.cpp compiled once per pair with SPWBC_SIM_ROBOT / SPWBC_SIM_FORMULATION, see
+/// CMakeLists.txt): one controller type instantiates one HQP per contact mode, so they compile in
+/// parallel and an edit of the example does not recompile them. A virtual interface is fine here
+/// (example code; not in include/).
+#include <spwbc/wbc/controller.hpp>
 
 #include <memory>
 
 namespace spwbc::sim {
 
+template <class D>
 class SimController {
  public:
+  using Refs = wbc::References<D>;
+  using Output = wbc::WbcOutput<D>;
   virtual ~SimController() = default;
   virtual const char* name() const = 0;
-  /// Gains and weights (change before the first tick).
-  virtual wbc::WbcSettings& settings() = 0;
-  /// One controller tick (robots::BipedWbc::tick / BipedDmc::tick).
-  virtual wbc::WbcStatus tick(const Vec<39>& q, const Vec<34>& v, const wbc::WbcReferences& ref,
-                              robots::WbcOutput& out) = 0;
-  /// DMC: the mapped motor torques of the last tick exceeded a motor limit (WbcOutput::tau is then
-  /// unclamped). FD / RD bound the motor torques in the QP (eq. 16): always false.
-  virtual bool motorLimitExceeded() const { return false; }
-  /// Smallest friction-pyramid coefficient λ_c of the double-support problem's last solution
-  /// (≥ 0 by the QP's bounds; a negative value is the known HQP warm-start issue: it means the
-  /// sole pulls on the ground).
+  /// Gains of the body task (eq. 18) and of the open-contact (swing) task.
+  virtual void setBodyGains(const wbc::PdGains& g) = 0;
+  /// One controller tick (wbc::Wbc::tick).
+  virtual wbc::WbcStatus tick(const Vec<D::Tree::NQ>& q, const Vec<D::Tree::NV>& v, const Refs& ref, Output& out) = 0;
+  /// Smallest friction-pyramid coefficient λ_c of the last tick's solution (≥ 0 by the QP's
+  /// bounds; a negative value means a sole pulls on the ground).
   virtual Scalar minContactCoefficient() const = 0;
 };
 
-// Heap-allocated at start-up (the controllers are a few MB with their HQP workspaces).
-std::unique_ptr<SimController> makeRdController(const robots::BipedModel& model, const robots::BipedLoopModel& loops);
-std::unique_ptr<SimController> makeFdController(const robots::BipedModel& model, const robots::BipedLoopModel& loops);
-std::unique_ptr<SimController> makeDmcController(const robots::BipedModel& model);
+namespace detail {
+/// The SimController of one wbc::Wbc type.
+template <class Ctrl>
+class SimControllerOf final : public SimController<typename Ctrl::Description> {
+  using D = typename Ctrl::Description;
+
+ public:
+  SimControllerOf(const char* name, const Model<typename D::Tree>& model, const LoopModel<typename D::Loops>& loops,
+                  const wbc::RobotParameters<D>& params)
+      : name_(name), wbc_(std::make_unique<Ctrl>(model, loops, params)) {}
+  const char* name() const override { return name_; }
+  void setBodyGains(const wbc::PdGains& g) override {
+    std::apply([&](auto&... t) { (setGains(t, g), ...); }, wbc_->tasks());
+  }
+  wbc::WbcStatus tick(const Vec<D::Tree::NQ>& q, const Vec<D::Tree::NV>& v, const typename Ctrl::Refs& ref,
+                      typename Ctrl::Output& out) override {
+    last_mode_ = ref.mode;
+    return wbc_->tick(q, v, ref, out);
+  }
+  Scalar minContactCoefficient() const override {
+    Scalar m = 0;
+    [&]<int... M>(std::integer_sequence<int, M...>) {
+      ((last_mode_ == M && Ctrl::template Problem<M>::NF > 0 ? (m = wbc_->template problem<M>().lambda_c.minCoeff(), 0) : 0), ...);
+    }(std::make_integer_sequence<int, D::Modes::N>{});
+    return m;
+  }
+
+ private:
+  template <class T>
+  static void setGains(T& t, const wbc::PdGains& g) {
+    if constexpr (requires { T::frame; }) t.gains = g;  // the body task(s)
+  }
+  const char* name_;
+  std::unique_ptr<Ctrl> wbc_;
+  int last_mode_ = 0;
+};
+}  // namespace detail
 
 }  // namespace spwbc::sim

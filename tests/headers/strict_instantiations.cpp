@@ -37,13 +37,17 @@ using namespace spwbc;
   return J.sum() + b.sum() + c.sum() + data.M.sum() + dv.sum();
 }
 [[maybe_unused]] double instantiateController() {
-  // the RD-WBC task stack and HQP of one phase (one instantiation keeps this test's compile short;
-  // tests/wbc builds all twelve)
-  static wbc::PhaseProblem<robots::BipedTree, robots::BipedLoops::NC, wbc::ContactPhase::DS, wbc::Formulation::RD> pb;
-  static wbc::WbcKinematics<34, 12> kin;
-  const Vec<12> lim = Vec<12>::Constant(100);
-  pb.solve(kin, wbc::WbcReferences{}, wbc::WbcSettings{}, -lim, lim, 0.6);
-  return pb.tau.sum();
+  // the generic controller template on the biped (RD, its four contact modes; tests/wbc builds the rest)
+  static const auto model = robots::makeBipedModel();
+  static const auto loops = robots::makeBipedLoopModel(model);
+  static robots::BipedRdWbc rd(model, loops, robots::bipedParameters());
+  static robots::BipedData data;
+  Vec<39> q;
+  robots::bipedCrouchedConfiguration(model, loops, q);
+  const auto ref = wbc::holdReferences(model, data, robots::bipedParameters(), q);
+  robots::WbcOutput out;
+  rd.tick(q, Vec<34>::Zero(), ref, out);
+  return out.tau.sum();
 }
 }  // namespace
 

@@ -1,5 +1,5 @@
 # One binary (the controllers are expensive to compile), registered per label.
-add_executable(test_wbc test_wbc.cpp test_wbc_nomalloc.cpp test_wbc_replay.cpp test_torque_conversion.cpp)
+add_executable(test_wbc test_wbc.cpp test_wbc_nomalloc.cpp test_wbc_replay.cpp test_torque_conversion.cpp test_serial_model.cpp)
 target_link_libraries(test_wbc PRIVATE spwbc_test_common)
 target_include_directories(test_wbc PRIVATE ${PROJECT_SOURCE_DIR}/tools ${PROJECT_SOURCE_DIR}/tests/qp)
 add_test(NAME test_wbc COMMAND test_wbc --gtest_filter=-NoMalloc.*)
@@ -8,3 +8,12 @@ add_test(NAME test_wbc_nomalloc COMMAND test_wbc --gtest_filter=NoMalloc.*)
 set_tests_properties(test_wbc_nomalloc PROPERTIES LABELS nomalloc TIMEOUT 900)
 add_test(NAME hqp_replay_tool COMMAND spwbc_hqp_replay ${CMAKE_CURRENT_BINARY_DIR}/replay_rd_ds.txt)
 set_tests_properties(hqp_replay_tool PROPERTIES LABELS unit DEPENDS test_wbc)
+# User-facing compile errors are static_asserts with a sentence (compile_errors/*.cpp, syntax only).
+file(GLOB SPWBC_COMPILE_ERROR_CASES ${CMAKE_CURRENT_SOURCE_DIR}/compile_errors/*.cpp)
+foreach(src ${SPWBC_COMPILE_ERROR_CASES})
+  get_filename_component(name ${src} NAME_WE)
+  add_test(NAME wbc_compile_error_${name}
+    COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER} -DSOURCE=${src} -DINCLUDE=${PROJECT_SOURCE_DIR}/include
+            -DEIGEN=/usr/include/eigen3 -P ${CMAKE_CURRENT_SOURCE_DIR}/compile_errors/check_compile_error.cmake)
+  set_tests_properties(wbc_compile_error_${name} PROPERTIES LABELS "unit;headers" TIMEOUT 300)
+endforeach()

@@ -11,9 +11,9 @@ using namespace spwbc::robots;
 
 TEST(NoMalloc, ControllerTicks) {
   static WbcFixture f;
-  static BipedRdWbc rd(f.model, f.loops);
-  static BipedFdWbc fd(f.model, f.loops);
-  static BipedDmc dmc(f.model);
+  static BipedRdWbc rd(f.model, f.loops, f.params);
+  static BipedFdWbc fd(f.model, f.loops, f.params);
+  static BipedDmc dmc(f.model, f.loops, f.params);
   Vec<39> q;
   ASSERT_TRUE(bipedCrouchedConfiguration(f.model, f.loops, q));
   Vec<34> v = Vec<34>::Zero();
@@ -25,7 +25,7 @@ TEST(NoMalloc, ControllerTicks) {
   {
     NoMallocScope guard;
     for (wbc::ContactPhase ph : {wbc::ContactPhase::DS, wbc::ContactPhase::LS, wbc::ContactPhase::RS, wbc::ContactPhase::NS}) {
-      ref.phase = ph;
+      ref.mode = int(ph);
       ok += rd.tick(q, v, ref, out) == wbc::WbcStatus::Ok;
       ok += fd.tick(q, v, ref, out) == wbc::WbcStatus::Ok;
       ok += dmc.tick(q, v, ref, out) == wbc::WbcStatus::Ok;

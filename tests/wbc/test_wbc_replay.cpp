@@ -14,7 +14,7 @@ using namespace spwbc::robots;
 
 TEST(Replay, WriteReadAndResolveOneTick) {
   static WbcFixture f;
-  static BipedRdWbc rd(f.model, f.loops);
+  static BipedRdWbc rd(f.model, f.loops, f.params);
   Vec<39> q;
   ASSERT_TRUE(bipedCrouchedConfiguration(f.model, f.loops, q));
   Vec<34> v = Vec<34>::Zero();
@@ -23,18 +23,18 @@ TEST(Replay, WriteReadAndResolveOneTick) {
   WbcOutput out;
   ASSERT_EQ(rd.tick(q, v, ref, out), wbc::WbcStatus::Ok);
   const std::string path = std::string(SPWBC_BINARY_DIR) + "/tests/wbc/replay_rd_ds.txt";
-  ASSERT_TRUE(tools::writeReplay(path.c_str(), rd.ds.hqp));
+  ASSERT_TRUE(tools::writeReplay(path.c_str(), rd.problem<0>().hqp));
   tools::ReplayProblem p;
   ASSERT_TRUE(tools::readReplay(path.c_str(), p));
-  const auto& L0 = rd.ds.hqp.level<0>();
+  const auto& L0 = rd.problem<0>().hqp.level<0>();
   EXPECT_EQ(p.nv, 62);
   ASSERT_EQ(p.levels.size(), 3u);
   EXPECT_EQ((p.levels[0].A - L0.A).norm(), 0.0);  // %.17g round-trips exactly
   EXPECT_EQ((p.levels[0].D - L0.D).norm(), 0.0);
-  EXPECT_EQ((p.solution - rd.ds.hqp.solution()).norm(), 0.0);
+  EXPECT_EQ((p.solution - rd.problem<0>().hqp.solution()).norm(), 0.0);
   std::vector<RefLevel> levels;
   for (const auto& l : p.levels) levels.push_back({l.A, l.b, l.D, l.lo, l.hi});
-  const auto r = referenceHqp(levels, p.lb, p.ub, rd.ds.hqp.settings.regularization);
+  const auto r = referenceHqp(levels, p.lb, p.ub, rd.problem<0>().hqp.settings.regularization);
   ASSERT_TRUE(r.ok);
   const double d = (r.xi - p.solution).norm() / std::max(1.0, r.xi.norm());
   std::printf("[ replay   ] reference re-solve vs recorded tick: %.3e\n", d);
@@ -48,7 +48,7 @@ TEST(Replay, RecordedBoundViolationRegression) {
   // HQP of the FD-DS controller, cold and warm.
   tools::ReplayProblem p;
   ASSERT_TRUE(tools::readReplay((std::string(SPWBC_SOURCE_DIR) + "/tests/wbc/data_hqp_bound_violation.txt").c_str(), p));
-  using Pb = BipedFdWbc::Problem<wbc::ContactPhase::DS>;
+  using Pb = BipedFdWbc::Problem<int(wbc::ContactPhase::DS)>;
   static Pb::Hqp h;
   ASSERT_EQ(p.nv, Pb::NX);
   auto fill = [&] {

@@ -12,18 +12,19 @@ namespace spwbc::test {
 struct WbcFixture {
   robots::BipedModel model = robots::makeBipedModel();
   robots::BipedLoopModel loops = robots::makeBipedLoopModel(model);
+  wbc::RobotParameters<robots::BipedDescription> params = robots::bipedParameters();
   robots::BipedData data;
   robots::BipedLoopData ld;
   std::mt19937 rng{kSeed};
 
-  /// Standing references: pelvis at q's pelvis pose, half the weight on each foot.
-  robots::WbcReferences standing(const Vec<39>& q) const {
-    robots::WbcReferences r;
-    r.phase = wbc::ContactPhase::DS;
-    r.body.p = q.head<3>();
-    r.body.R = Quaternion(q[6], q[3], q[4], q[5]).toRotationMatrix();
-    for (int s = 0; s < 2; ++s) r.wrench[s] << 0, 0, 0, 0, 0, 0.5 * model.totalMass() * 9.81;
-    return r;
+  /// Standing references at q: pelvis at q's pose, soles where they are, half the weight on each foot.
+  robots::BipedReferences standing(const Vec<39>& q) { return wbc::holdReferences(model, data, params, q); }
+
+  /// World pose of the sole-centre frame of side s at q (forwardKinematics).
+  SE3 sole(const Vec<39>& q, int s) {
+    forwardKinematics(model, data, q);
+    return data.oMi[std::size_t(robots::BipedBodies::foot[s])] *
+           params.frame_placement[std::size_t(robots::BipedFrames::sole[s])];
   }
 
   /// A closed random state near the bent-knee stance: serial joints perturbed, loops closed by the forward

@@ -1,13 +1,17 @@
 #pragma once
 /// @file references.hpp
-/// Task references, gains and weights of the whole-body controllers (Table I, eqs. 18-19).
+/// What the whole-body controller tracks in one tick (Table I, eqs. 18-19): the active contact
+/// mode, a reference per operational frame, a desired wrench per contact, a posture and a CoM
+/// reference. Which of them a tick reads is decided by the task stack (wbc/tasks.hpp).
+#include <array>
+
 #include "spwbc/spatial.hpp"
-#include "spwbc/wbc/contact_phase.hpp"
+#include "spwbc/wbc/description.hpp"
 
 namespace spwbc::wbc {
 
-/// Reference of a floating body (the pelvis, eq. 18) or of a swing foot, world frame:
-/// pose, [ω; ṗ] and [ω̇; p̈] of the frame origin (ReferenceFrame::LocalWorldAligned).
+/// Reference of an operational frame, world frame: pose, [ω; ṗ] and the feed-forward [ω̇; p̈] of
+/// the frame origin (ReferenceFrame::LocalWorldAligned).
 struct FrameReference {
   Matrix3 R = Matrix3::Identity();
   Vector3 p = Vector3::Zero();
@@ -19,28 +23,40 @@ struct FrameReference {
 struct PdGains {
   Vector3 kp_ang = Vector3::Constant(100), kd_ang = Vector3::Constant(20);
   Vector3 kp_lin = Vector3::Constant(100), kd_lin = Vector3::Constant(20);
+  static PdGains uniform(Scalar kp, Scalar kd) {
+    return {Vector3::Constant(kp), Vector3::Constant(kd), Vector3::Constant(kp), Vector3::Constant(kd)};
+  }
 };
 
-/// Everything the WBC tracks in one tick.
-struct WbcReferences {
-  ContactPhase phase = ContactPhase::DS;
-  FrameReference body;                  ///< pelvis (eq. 18)
-  FrameReference foot[2];               ///< swing feet (ignored for feet in contact)
-  Force wrench[2] = {Force::Zero(), Force::Zero()};  ///< desired contact wrench [n; f] per foot,
-                                                     ///< world axes, about the sole centre (eq. 19)
-};
+/// Desired task-space acceleration from the PD law of eq. 18, [ω̇; p̈] world:
+///   ω̇ = K_p,ω log(R_ref Rᵀ) + K_d,ω (ω_ref − ω) + ω̇_ref,   p̈ = K_p (p_ref − p) + K_d (ṗ_ref − ṗ) + p̈_ref.
+/// (The paper writes log(E_b E_bᵀ^mpc); with world-frame angular velocities the error rotation
+/// that the PD law must reduce is R_ref Rᵀ.)
+inline Motion pdAcceleration(const SE3& X, const Motion& twist, const FrameReference& ref, const PdGains& k) {
+  Motion a;
+  a.head<3>() = k.kp_ang.cwiseProduct(log3(ref.R * X.R.transpose())) +
+                k.kd_ang.cwiseProduct(ref.twist.head<3>() - twist.head<3>()) + ref.accel.head<3>();
+  a.tail<3>() = k.kp_lin.cwiseProduct(ref.p - X.p) + k.kd_lin.cwiseProduct(ref.twist.tail<3>() - twist.tail<3>()) +
+                ref.accel.tail<3>();
+  return a;
+}
 
-/// Gains and task weights. Within a priority level, rows are scaled by their weight.
-struct WbcSettings {
-  PdGains body_gains;
-  PdGains swing_gains{Vector3::Constant(200), Vector3::Constant(30), Vector3::Constant(400), Vector3::Constant(40)};
-  Scalar w_passive_torque = 10.0;   ///< level 1: zero torque at passive joints (eq. 14)
-  Scalar w_body = 1.0;              ///< level 1: body motion (eq. 18)
-  Scalar w_swing = 1.0;             ///< level 2: swing foot motion
-  Scalar w_force = 1e-2;            ///< level 2: contact wrench tracking (eq. 19)
-  Scalar w_loop_force = 1e-3;       ///< level 2: loop-force minimisation
-  Scalar max_pyramid_coefficient = 2000.0;  ///< λ̄ of eq. 15 [N]
-  int fallback_hold_ticks = 20;     ///< ticks the last good torques are held on failure, then zero
+/// Everything a controller of description D tracks in one tick.
+template <RobotDescription D>
+struct References {
+  static constexpr int NF = D::Frames::N, NCT = D::Contacts::N;
+  static constexpr int NQ = D::Tree::NQ, NV = D::Tree::NV;
+  int mode = 0;                                     ///< id in D::Modes
+  std::array<FrameReference, std::size_t(NF)> frame{};  ///< per frame id (frame tasks, open contacts)
+  std::array<Force, std::size_t(NCT)> wrench{};     ///< desired [n; f] per contact, world axes, about
+                                                    ///< the contact frame's origin (eq. 19)
+  Vec<NQ> q = Vec<NQ>::Zero();                      ///< posture reference (JointPosture), full tree
+  Vec<NV> v = Vec<NV>::Zero();                      ///< posture velocity reference
+  FrameReference com;                               ///< centre of mass: p, twist.tail (ċ), accel.tail (c̈)
+
+  References() {
+    for (auto& w : wrench) w.setZero();
+  }
 };
 
 }  // namespace spwbc::wbc

@@ -10,9 +10,12 @@ enum class WbcStatus : std::uint8_t {
   Degraded,         ///< a lower-priority level (>= 1) failed: the torques solve the levels above it,
                     ///< so level 0 (dynamics, contacts, torque and friction limits) still holds
   NonFiniteInput,   ///< NaN/Inf in the state or the references: fallback torques
-  QpFailed,         ///< the HQP returned a failure status at some level: fallback torques
+  InvalidInput,     ///< finite but invalid input (a base quaternion far from unit norm, a reference
+                    ///< rotation that is not a rotation): fallback torques
+  InvalidMode,      ///< the references' contact mode is not a mode of the description: fallback
+  QpFailed,         ///< the HQP returned a failure status at level 0: fallback torques
   NonFiniteOutput,  ///< the solution produced non-finite torques (should not happen): fallback
-  MappingFailed,    ///< DMC only: the ankle Jacobian was singular: fallback torques
+  MappingFailed,    ///< DMC only: the mechanism Jacobian was singular: fallback torques
 };
 
 constexpr const char* to_string(WbcStatus s) {
@@ -20,6 +23,8 @@ constexpr const char* to_string(WbcStatus s) {
     case WbcStatus::Ok: return "ok";
     case WbcStatus::Degraded: return "degraded";
     case WbcStatus::NonFiniteInput: return "non-finite-input";
+    case WbcStatus::InvalidInput: return "invalid-input";
+    case WbcStatus::InvalidMode: return "invalid-mode";
     case WbcStatus::QpFailed: return "qp-failed";
     case WbcStatus::NonFiniteOutput: return "non-finite-output";
     case WbcStatus::MappingFailed: return "mapping-failed";

@@ -1,0 +1,64 @@
+#pragma once
+/// @file sim_robots.hpp
+/// The robots the simulation example can run: for each, its description, task stack, model
+/// factories, start pose, MJCF and the per-(robot, formulation) controller factories compiled in
+/// controller.cpp. A robot struct is all the simulation loop (sim_loop.hpp) knows of a robot.
+#include <spwbc/robots/biped_stance.hpp>
+#include <spwbc/robots/biped_wbc.hpp>
+
+#include <cstring>
+#include <memory>
+
+#include "sim_controllers.hpp"
+
+namespace spwbc::sim {
+
+struct bipedRobot {
+  using Description = robots::BipedDescription;
+  using Stack = robots::BipedStack;
+  using Tree = robots::BipedTree;
+  static constexpr const char* name = "biped";
+  static constexpr const char* mjcf = SPWBC_BIPED_MJCF;
+  static constexpr int pelvis_frame = robots::BipedFrames::pelvis;
+  static constexpr int pelvis_body = robots::BipedBodies::pelvis;
+  static constexpr int foot_body[2] = {robots::BipedBodies::foot[0], robots::BipedBodies::foot[1]};
+  static Model<Tree> model() { return robots::makeBipedModel(); }
+  static LoopModel<robots::BipedLoops> loops(const Model<Tree>& m) { return robots::makeBipedLoopModel(m); }
+  static wbc::RobotParameters<Description> parameters() { return robots::bipedParameters(); }
+  static bool stance(const Model<Tree>& m, const LoopModel<robots::BipedLoops>& l, Vec<Tree::NQ>& q) {
+    return robots::bipedCrouchedConfiguration(m, l, q);
+  }
+};
+
+/// Drive gains per actuated joint (the drives' PD around the WBC's predicted motion): the motors of
+/// parallel mechanisms softer than the serial joints.
+template <class Tree>
+void driveGains(Vec<Tree::NV_ACTUATED>& kp, Vec<Tree::NV_ACTUATED>& kd) {
+  for (int i = 0; i < Tree::NV_ACTUATED; ++i) {
+    const bool motor = Tree::mechanisms[std::size_t(Tree::bodyOfV(Tree::actuated_v[std::size_t(i)]))] == Mechanism::Parallel;
+    kp[i] = motor ? 10.0 : 30.0;
+    kd[i] = motor ? 0.3 : 1.0;
+  }
+}
+
+using BipedD = bipedRobot::Description;
+std::unique_ptr<SimController<BipedD>> makebipedRD(const Model<BipedD::Tree>&, const LoopModel<BipedD::Loops>&,
+                                                   const wbc::RobotParameters<BipedD>&);
+std::unique_ptr<SimController<BipedD>> makebipedFD(const Model<BipedD::Tree>&, const LoopModel<BipedD::Loops>&,
+                                                   const wbc::RobotParameters<BipedD>&);
+std::unique_ptr<SimController<BipedD>> makebipedDMC(const Model<BipedD::Tree>&, const LoopModel<BipedD::Loops>&,
+                                                    const wbc::RobotParameters<BipedD>&);
+
+template <class R>
+std::unique_ptr<SimController<typename R::Description>> makeController(
+    const char* f, const Model<typename R::Tree>& m, const LoopModel<typename R::Description::Loops>& l,
+    const wbc::RobotParameters<typename R::Description>& p) {
+  if constexpr (std::is_same_v<R, bipedRobot>) {
+    if (std::strcmp(f, "rd") == 0) return makebipedRD(m, l, p);
+    if (std::strcmp(f, "fd") == 0) return makebipedFD(m, l, p);
+    if (std::strcmp(f, "dmc") == 0) return makebipedDMC(m, l, p);
+  }
+  return nullptr;
+}
+
+}  // namespace spwbc::sim

@@ -122,10 +122,10 @@
     </body>
   </worldbody>
   <equality>
-    <connect name="l_loop_a" body1="l_rod_a" body2="l_ankle_roll" anchor="0 0 -0.32"/>
-    <connect name="l_loop_b" body1="l_rod_b" body2="l_ankle_roll" anchor="0 0 -0.22"/>
-    <connect name="r_loop_a" body1="r_rod_a" body2="r_ankle_roll" anchor="0 0 -0.32"/>
-    <connect name="r_loop_b" body1="r_rod_b" body2="r_ankle_roll" anchor="0 0 -0.22"/>
+    <connect name="l_rod_a" body1="l_rod_a" body2="l_ankle_roll" anchor="0 0 -0.32" solref="0.001 1" solimp="0.999 0.9999 0.001"/>
+    <connect name="l_rod_b" body1="l_rod_b" body2="l_ankle_roll" anchor="0 0 -0.22" solref="0.001 1" solimp="0.999 0.9999 0.001"/>
+    <connect name="r_rod_a" body1="r_rod_a" body2="r_ankle_roll" anchor="0 0 -0.32" solref="0.001 1" solimp="0.999 0.9999 0.001"/>
+    <connect name="r_rod_b" body1="r_rod_b" body2="r_ankle_roll" anchor="0 0 -0.22" solref="0.001 1" solimp="0.999 0.9999 0.001"/>
   </equality>
   <actuator>
     <motor name="l_hip_yaw" joint="l_hip_yaw" ctrlrange="-150 150"/>

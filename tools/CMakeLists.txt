@@ -1,29 +1,35 @@
-# Offline tools: the MJCF generator of the reference biped and the check that models/biped.xml is
-# up to date with it.
-add_executable(spwbc_biped_mjcf biped_mjcf.cpp)
-target_link_libraries(spwbc_biped_mjcf PRIVATE spwbc::spwbc)
-target_compile_options(spwbc_biped_mjcf PRIVATE ${SPWBC_WARNINGS})
-# The committed file must not depend on the build machine: no FMA contraction, no SIMD-width
-# dependent summation order in Eigen (the inertias about the CoM are computed, not copied).
-target_compile_definitions(spwbc_biped_mjcf PRIVATE EIGEN_DONT_VECTORIZE)
-if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  target_compile_options(spwbc_biped_mjcf PRIVATE -ffp-contract=off)
-endif()
-
-# Rewrites the committed models/biped.xml (run after changing robots/biped.hpp or the writer).
-add_custom_target(regenerate_biped_mjcf
-  COMMAND spwbc_biped_mjcf ${PROJECT_SOURCE_DIR}/models/biped.xml
-  DEPENDS spwbc_biped_mjcf
-  COMMENT "Regenerating models/biped.xml")
-
-if(SPWBC_BUILD_TESTS)
-  add_test(NAME biped_mjcf_up_to_date
-    COMMAND ${CMAKE_COMMAND} -DGENERATOR=$<TARGET_FILE:spwbc_biped_mjcf>
-            -DREFERENCE=${PROJECT_SOURCE_DIR}/models/biped.xml
-            -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/biped.xml
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_generated.cmake)
-  set_tests_properties(biped_mjcf_up_to_date PROPERTIES LABELS "unit")
-endif()
+# Offline tools: the MJCF generators of the reference robots and the checks that the committed
+# models/<robot>.xml are up to date with them.
+#
+# spwbc_add_mjcf_generator(<robot>): executable spwbc_<robot>_mjcf from <robot>_mjcf.cpp, target
+# regenerate_<robot>_mjcf (rewrites models/<robot>.xml) and the CTest <robot>_mjcf_up_to_date.
+function(spwbc_add_mjcf_generator robot)
+  set(exe spwbc_${robot}_mjcf)
+  add_executable(${exe} ${robot}_mjcf.cpp)
+  target_link_libraries(${exe} PRIVATE spwbc::spwbc)
+  target_compile_options(${exe} PRIVATE ${SPWBC_WARNINGS})
+  # The committed file must not depend on the build machine: no FMA contraction, no SIMD-width
+  # dependent summation order in Eigen (the inertias about the CoM are computed, not copied).
+  target_compile_definitions(${exe} PRIVATE EIGEN_DONT_VECTORIZE)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    target_compile_options(${exe} PRIVATE -ffp-contract=off)
+  endif()
+  add_custom_target(regenerate_${robot}_mjcf
+    COMMAND ${exe} ${PROJECT_SOURCE_DIR}/models/${robot}.xml
+    DEPENDS ${exe}
+    COMMENT "Regenerating models/${robot}.xml")
+  if(SPWBC_BUILD_TESTS)
+    add_test(NAME ${robot}_mjcf_up_to_date
+      COMMAND ${CMAKE_COMMAND} -DGENERATOR=$<TARGET_FILE:${exe}>
+              -DREFERENCE=${PROJECT_SOURCE_DIR}/models/${robot}.xml
+              -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/${robot}.xml
+              -DTARGET=regenerate_${robot}_mjcf
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/check_generated.cmake)
+    set_tests_properties(${robot}_mjcf_up_to_date PROPERTIES LABELS "unit")
+  endif()
+endfunction()
+spwbc_add_mjcf_generator(biped)
+spwbc_add_mjcf_generator(humanoid)
 
 # Offline re-solve of a recorded HQP tick (tools/hqp_replay.hpp) with the reference eq. 11 solver.
 add_executable(spwbc_hqp_replay hqp_replay.cpp)

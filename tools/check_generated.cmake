@@ -8,6 +8,6 @@ execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${OUTPUT} ${REFERENCE}
 if(NOT diff EQUAL 0)
   message(FATAL_ERROR "${REFERENCE} is out of date with the spwbc model (regenerated: ${OUTPUT}).\n"
           "Regenerate it with:\n  ${GENERATOR} ${REFERENCE}\n"
-          "or: cmake --build <build> --target regenerate_biped_mjcf")
+          "or: cmake --build <build> --target ${TARGET}")
 endif()
 message(STATUS "${REFERENCE} is up to date")

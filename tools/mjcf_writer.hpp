@@ -14,6 +14,8 @@
 ///     the joint;
 ///   - optional visual capsules from each body origin to its children (contype = conaffinity = 0,
 ///     so they never collide; inertiafromgeom="false", so they carry no mass).
+///   - loopEqualities(): one <connect> per closure of a LoopModel (see there), with the solver
+///     parameters of MjcfLoopStiffness on each, so that the MJCF alone closes the loops stiffly;
 /// Robot-specific extras are passed in MjcfExtras: world-body XML (floor, lights), XML appended
 /// inside named bodies (contact geometry, sites), <equality> content, keyframes, and the initial
 /// pose of a free-floating root (written as the root body pos/quat, i.e. MuJoCo's qpos0).
@@ -22,6 +24,8 @@
 /// so the MJCF carries exactly the Model's values (MuJoCo reads them with strtod).
 /// MuJoCo orders: quaternions (w, x, y, z); qpos is the depth-first order of the XML joints, which
 /// toMujocoQpos() reproduces; free-joint qpos = [p; quat].
+#include <spwbc/algorithms/kinematics.hpp>
+#include <spwbc/loops/loops.hpp>
 #include <spwbc/model.hpp>
 
 #include <charconv>
@@ -109,6 +113,55 @@ std::vector<double> toMujocoQpos(const Vec<Tree::NQ>& q) {
     }
   }
   return out;
+}
+
+/// MuJoCo solver parameters of the loop <connect>s. With MuJoCo's defaults (solref 0.02 s, solimp
+/// 0.9 / 0.95) a closure is soft in absolute terms because the effective mass at it is a light
+/// rod's or link's (tens of grams): 1 N·m of ankle-motor torque opens a loop by ≈ 7 mm and the
+/// ankle hardly follows its motors. With these values the violation stays at a few µm under
+/// ±20 N·m. timeconst must be ≥ 2 timesteps (MuJoCo's refsafe clamps it otherwise).
+struct MjcfLoopStiffness {
+  double timeconst = 0.001;                 ///< solref[0] [s]
+  double dampratio = 1.0;                   ///< solref[1]
+  double solimp[3] = {0.999, 0.9999, 0.001};  ///< d0, d_width, width [m]
+};
+
+/// <equality> content closing every loop of `lm`: one <connect name=loop body1=predecessor
+/// body2=successor anchor=predecessor closure point> per closure. MuJoCo places body2's anchor
+/// from qpos0 (all joints zero), so the loops must be closed at the neutral configuration; this is
+/// checked (|φ| ≤ 1e-12 at q = neutral). A SphericalClosure is exactly a connect. A
+/// RevoluteClosure contributes its 3 translational rows only, which is exact for a planar
+/// mechanism whose hinge axes are parallel by construction (a parallelogram or four-bar: its
+/// rotational rows are identically satisfied). Weld closures are not supported. Returns false with
+/// `error` set if a loop has no name, is a weld, or is open at the neutral configuration.
+template <class Tree, class LS>
+bool loopEqualities(const Model<Tree>& model, const LoopModel<LS>& lm, const MjcfLoopStiffness& k, std::string& out,
+                    std::string* error = nullptr) {
+  auto fail = [&](const std::string& msg) {
+    if (error) *error = msg;
+    return false;
+  };
+  Data<Tree> data;  // tools only: a few tens of kB on the stack
+  LoopData<LS> ld;
+  Vec<Tree::NQ> q0;
+  neutral(model, q0);
+  forwardKinematics(model, data, q0);
+  computeLoopResidual(model, data, lm, ld);
+  const std::string attrs = " solref=\"" + nums({k.timeconst, k.dampratio}) + "\" solimp=\"" +
+                            nums({k.solimp[0], k.solimp[1], k.solimp[2]}) + "\"";
+  out.clear();
+  for (int l = 0; l < LS::NL; ++l) {
+    const auto i = std::size_t(l);
+    const char* name = lm.names[i];
+    if (name == nullptr || name[0] == '\0') return fail("every loop needs a name");
+    if (LS::kinds[i] == ClosureKind::Weld) return fail(std::string("weld loop '") + name + "' is not supported");
+    for (int r = LS::row[i]; r < LS::row[i] + LS::ncs[i]; ++r)
+      if (!(std::abs(ld.phi[r]) <= 1e-12)) return fail(std::string("loop '") + name + "' is open at the neutral configuration");
+    out += std::string("    <connect name=\"") + name + "\" body1=\"" + model.names[std::size_t(LS::preds[i])] +
+           "\" body2=\"" + model.names[std::size_t(LS::succs[i])] + "\" anchor=\"" + vec3(lm.predPlacement[i].p) +
+           "\"" + attrs + "/>\n";
+  }
+  return true;
 }
 
 /// Writes the MJCF. Returns false (and writes nothing useful) if the model cannot be expressed:

@@ -62,15 +62,6 @@ enum class ReadingFault {
 /// Options of MujocoBackend.
 struct MujocoBackendOptions {
   Scalar control_dt = 0.001;  ///< control period [s], a multiple of the MJCF timestep (0.5 ms)
-  /// Stiffen the four <connect> loop closures at load time (eq_solref / eq_solimp). With MuJoCo's
-  /// defaults (solref 0.02 s, solimp 0.9 / 0.95), which models/biped.xml keeps, the closures are
-  /// soft in absolute terms because the effective mass at a closure is the light rod's (≈ 0.05 kg):
-  /// 1 N·m of ankle-motor torque opens a loop by ≈ 7 mm and the ankle hardly follows its motors.
-  /// With the values below the violation stays at a few µm under ±20 N·m.
-  bool stiff_loops = true;
-  Scalar loop_timeconst = 0.001;                       ///< solref[0] [s] (≥ 2 timesteps: MuJoCo's refsafe)
-  Scalar loop_dampratio = 1.0;                         ///< solref[1]
-  std::array<Scalar, 3> loop_solimp{0.999, 0.9999, 0.001};  ///< solimp d0, d_width, width [m]
 };
 
 class MujocoBackend {
@@ -125,13 +116,6 @@ class MujocoBackend {
       error_ = "no \"stand\" keyframe, or control_dt is not a multiple of the MJCF timestep";
       return;
     }
-    if (options_.stiff_loops)
-      for (int e = 0; e < m_->neq; ++e) {
-        if (m_->eq_type[e] != mjEQ_CONNECT) continue;
-        m_->eq_solref[mjNREF * e] = std::max(options_.loop_timeconst, 2 * m_->opt.timestep);
-        m_->eq_solref[mjNREF * e + 1] = options_.loop_dampratio;
-        for (int k = 0; k < 3; ++k) m_->eq_solimp[mjNIMP * e + k] = options_.loop_solimp[std::size_t(k)];
-      }
     ok_ = true;
     reset();
   }

@@ -1,5 +1,7 @@
-// Cross-check of spwbc's kinematics and dynamics against MuJoCo 2.2.2 on models/biped.xml (the
-// MJCF generated from the same Model by tools/spwbc_biped_mjcf).
+// Cross-check of spwbc's kinematics and dynamics against MuJoCo 2.2.2 on the reference robots'
+// MJCFs (models/biped.xml, models/humanoid.xml, generated from the same Models by tools/): every
+// test is a typed test over the robots (mujoco_robots.hpp); the state map is
+// examples/sim/mujoco_state.hpp.
 //
 // Conventions and the map between the two (never assumed: bodies, joints, qpos and dof addresses
 // are looked up by name in the loaded mjModel):
@@ -21,7 +23,6 @@
 #include <mujoco/mujoco.h>
 
 #include <spwbc/algorithms.hpp>
-#include <spwbc/robots/biped.hpp>
 
 #include <array>
 #include <cstring>
@@ -29,111 +30,46 @@
 #include <set>
 #include <string>
 
+#include "mujoco_robots.hpp"
 #include "test_utils.hpp"
 
 namespace {
 
 using namespace spwbc;
-using robots::BipedTree;
 using spwbc::test::relError;
 using spwbc::test::WorstError;
 
-constexpr int NB = BipedTree::NB, NQ = BipedTree::NQ, NV = BipedTree::NV;
-constexpr double kTol = 1e-9;
+// Both robots agree with MuJoCo to round-off: the worst relative errors measured over all the
+// quantities below are 2.4e-15 (humanoid body accelerations) and 1.8e-15 (biped RNEA); a wrong
+// axis, inertia or placement gives 1e-2.
+constexpr double kTol = 2e-14;
 constexpr int kSamples = 100;
 
 using MatX = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 using VecX = Eigen::VectorXd;
 
-std::string modelPath() { return std::string(SPWBC_SOURCE_DIR) + "/models/biped.xml"; }
-
-class MujocoBiped : public ::testing::Test {
+template <class R>
+class MujocoDynamics : public ::testing::Test {
  protected:
+  using Tree = typename R::Tree;
+  using Loops = typename R::Loops;
+  static constexpr int NB = Tree::NB, NQ = Tree::NQ, NV = Tree::NV;
+
   void SetUp() override {
-    char err[1024] = "";
-    m_ = mj_loadXML(modelPath().c_str(), nullptr, err, sizeof(err));
-    ASSERT_NE(m_, nullptr) << "mj_loadXML(" << modelPath() << "): " << err;
-    d_ = mj_makeData(m_);
-    ASSERT_EQ(m_->nq, NQ);
-    ASSERT_EQ(m_->nv, NV);
+    ASSERT_TRUE(mj.ok()) << mj.error;
+    m_ = mj.m;
+    d_ = mj.d;
     for (int i = 0; i < NB; ++i) {
-      const auto b = std::size_t(i);
-      body_[b] = mj_name2id(m_, mjOBJ_BODY, model_.names[b]);
-      ASSERT_GE(body_[b], 1) << "no MuJoCo body named " << model_.names[b];
-      jnt_[b] = mj_name2id(m_, mjOBJ_JOINT, model_.names[b]);
-      ASSERT_GE(jnt_[b], 0) << "no MuJoCo joint named " << model_.names[b];
-      ASSERT_EQ(m_->jnt_bodyid[jnt_[b]], body_[b]);
-      qadr_[b] = m_->jnt_qposadr[jnt_[b]];
-      dadr_[b] = m_->jnt_dofadr[jnt_[b]];
+      body_[std::size_t(i)] = mj.map.body(i);
+      jnt_[std::size_t(i)] = mj.map.joint(i);
     }
     m_->opt.jacobian = mjJAC_DENSE;  // efc_J dense (nefc × nv, row-major)
   }
-  void TearDown() override {
-    if (d_) mj_deleteData(d_);
-    if (m_) mj_deleteModel(m_);
-  }
   /// Equalities and contacts off: the plain tree dynamics that spwbc computes.
   void treeOnly() { m_->opt.disableflags |= mjDSBL_EQUALITY | mjDSBL_CONTACT; }
-
-  void setState(const Vec<NQ>& q, const Vec<NV>& v) {
-    for (int i = 0; i < NB; ++i) {
-      const auto b = std::size_t(i);
-      const int iq = BipedTree::idx_q[b], iv = BipedTree::idx_v[b], a = qadr_[b], dv = dadr_[b];
-      switch (BipedTree::kinds[b]) {
-        case JointKind::Revolute:
-          d_->qpos[a] = q[iq];
-          d_->qvel[dv] = v[iv];
-          break;
-        case JointKind::Spherical:
-          d_->qpos[a] = q[iq + 3];
-          for (int k = 0; k < 3; ++k) d_->qpos[a + 1 + k] = q[iq + k];
-          for (int k = 0; k < 3; ++k) d_->qvel[dv + k] = v[iv + k];
-          break;
-        case JointKind::FreeFlyer: {
-          for (int k = 0; k < 3; ++k) d_->qpos[a + k] = q[iq + k];
-          d_->qpos[a + 3] = q[iq + 6];
-          for (int k = 0; k < 3; ++k) d_->qpos[a + 4 + k] = q[iq + 3 + k];
-          const Vector3 pdot = rotation0(q) * v.segment<3>(iv + 3);
-          for (int k = 0; k < 3; ++k) d_->qvel[dv + k] = pdot[k];
-          for (int k = 0; k < 3; ++k) d_->qvel[dv + 3 + k] = v[iv + k];
-          break;
-        }
-        case JointKind::Fixed: break;
-      }
-    }
-  }
-  static Matrix3 rotation0(const Vec<NQ>& q) {
-    return Quaternion(q[6], q[3], q[4], q[5]).normalized().toRotationMatrix();
-  }
-  /// v_mj = P v.
-  MatX P(const Vec<NQ>& q) const {
-    MatX P = MatX::Zero(m_->nv, NV);
-    for (int i = 0; i < NB; ++i) {
-      const auto b = std::size_t(i);
-      const int iv = BipedTree::idx_v[b], dv = dadr_[b];
-      switch (BipedTree::kinds[b]) {
-        case JointKind::Revolute: P(dv, iv) = 1; break;
-        case JointKind::Spherical: P.block<3, 3>(dv, iv).setIdentity(); break;
-        case JointKind::FreeFlyer:
-          P.block<3, 3>(dv, iv + 3) = rotation0(q);
-          P.block<3, 3>(dv + 3, iv).setIdentity();
-          break;
-        case JointKind::Fixed: break;
-      }
-    }
-    return P;
-  }
-  /// Ṗ v: R (ω_b × v_b) in the free joint's linear slots.
-  VecX Pdot_v(const Vec<NQ>& q, const Vec<NV>& v) const {
-    VecX r = VecX::Zero(m_->nv);
-    for (int i = 0; i < NB; ++i) {
-      const auto b = std::size_t(i);
-      if (BipedTree::kinds[b] != JointKind::FreeFlyer) continue;
-      const int iv = BipedTree::idx_v[b];
-      r.segment<3>(dadr_[b]) = rotation0(q) * v.segment<3>(iv).cross(v.segment<3>(iv + 3));
-    }
-    return r;
-  }
+  void setState(const Vec<NQ>& q, const Vec<NV>& v) { mj.map.toMujoco(q, v, d_); }
+  MatX P(const Vec<NQ>& q) const { return mj.map.velocityMap(q); }
+  VecX Pdot_v(const Vec<NQ>& q, const Vec<NV>& v) const { return mj.map.velocityMapDotTimes(q, v); }
   MatX fullM() const {
     MatX H(m_->nv, m_->nv);
     mj_fullM(m_, H.data(), d_->qM);
@@ -146,31 +82,40 @@ class MujocoBiped : public ::testing::Test {
     for (int k = 0; k < NV; ++k) a[k] = ua(rng);
   }
 
-  const robots::BipedModel model_ = robots::makeBipedModel();
-  robots::BipedData data_{model_};
+  const Model<Tree> model_ = R::model();
+  Data<Tree> data_{model_};
+  const LoopModel<Loops> lm_ = R::loops(model_);
+  test::MujocoRobot<R> mj{model_};
   mjModel* m_ = nullptr;
   mjData* d_ = nullptr;
-  std::array<int, NB> body_{}, jnt_{}, qadr_{}, dadr_{};
+  std::array<int, NB> body_{}, jnt_{};
 };
+TYPED_TEST_SUITE(MujocoDynamics, test::ReferenceRobots, test::RobotName);
 
 // ---------------------------------------------------------------------------------------------
 // The MJCF itself: structure, actuators, contact geometry, equalities, zero passive terms.
 
-TEST_F(MujocoBiped, ModelStructure) {
+TYPED_TEST(MujocoDynamics, ModelStructure) {
+  using Tree = typename TestFixture::Tree;
+  const auto& model_ = this->model_;
+  const mjModel* m_ = this->m_;
+  const auto& body_ = this->body_;
+  const auto& jnt_ = this->jnt_;
+  constexpr int NB = Tree::NB;
   EXPECT_EQ(m_->nbody, NB + 1);
   EXPECT_EQ(m_->njnt, NB);
   EXPECT_DOUBLE_EQ(m_->opt.timestep, 0.0005);
   for (int k = 0; k < 3; ++k) EXPECT_EQ(m_->opt.gravity[k], model_.gravity[k]);
   for (int i = 0; i < NB; ++i) {
     const auto b = std::size_t(i);
-    const int p = BipedTree::parents[b];
+    const int p = Tree::parents[b];
     EXPECT_EQ(m_->body_parentid[body_[b]], p < 0 ? 0 : body_[std::size_t(p)]) << model_.names[b];
     EXPECT_EQ(m_->body_jntnum[body_[b]], 1) << model_.names[b];
     const int j = jnt_[b];
-    switch (BipedTree::kinds[b]) {
+    switch (Tree::kinds[b]) {
       case JointKind::Revolute: {
         EXPECT_EQ(m_->jnt_type[j], mjJNT_HINGE) << model_.names[b];
-        const int iq = BipedTree::idx_q[b];
+        const int iq = Tree::idx_q[b];
         EXPECT_TRUE(m_->jnt_limited[j]) << model_.names[b];
         EXPECT_EQ(m_->jnt_range[2 * j], model_.lowerPositionLimit[iq]) << model_.names[b];
         EXPECT_EQ(m_->jnt_range[2 * j + 1], model_.upperPositionLimit[iq]) << model_.names[b];
@@ -193,19 +138,22 @@ TEST_F(MujocoBiped, ModelStructure) {
   EXPECT_NEAR(mj_getTotalmass(m_), model_.totalMass(), 1e-12 * model_.totalMass());
 }
 
-TEST_F(MujocoBiped, ActuatorsOnTheTwelveActuatedJoints) {
-  ASSERT_EQ(m_->nu, 12);
-  ASSERT_EQ(BipedTree::NV_ACTUATED, 12);
+TYPED_TEST(MujocoDynamics, ActuatorsOnTheActuatedJointsOnly) {
+  using Tree = typename TestFixture::Tree;
+  const auto& model_ = this->model_;
+  const mjModel* m_ = this->m_;
+  ASSERT_EQ(m_->nu, Tree::NV_ACTUATED);
   std::set<int> expected, actual;
-  for (int i = 0; i < NB; ++i)
-    if (BipedTree::actuations[std::size_t(i)] == Actuation::Actuated) expected.insert(jnt_[std::size_t(i)]);
+  for (int i = 0; i < Tree::NB; ++i)
+    if (Tree::actuations[std::size_t(i)] == Actuation::Actuated) expected.insert(this->jnt_[std::size_t(i)]);
   for (int u = 0; u < m_->nu; ++u) {
     ASSERT_EQ(m_->actuator_trntype[u], mjTRN_JOINT);
     const int j = m_->actuator_trnid[2 * u];
     actual.insert(j);
+    EXPECT_STREQ(mj_id2name(m_, mjOBJ_ACTUATOR, u), mj_id2name(m_, mjOBJ_JOINT, j));
     const int i = model_.bodyId(mj_id2name(m_, mjOBJ_JOINT, j));
     ASSERT_GE(i, 0);
-    const double e = model_.effortLimit[BipedTree::idx_v[std::size_t(i)]];
+    const double e = model_.effortLimit[Tree::idx_v[std::size_t(i)]];
     EXPECT_GT(e, 0.0);
     EXPECT_TRUE(m_->actuator_ctrllimited[u]);
     EXPECT_EQ(m_->actuator_ctrlrange[2 * u], -e);
@@ -215,15 +163,13 @@ TEST_F(MujocoBiped, ActuatorsOnTheTwelveActuatedJoints) {
     EXPECT_EQ(m_->actuator_biastype[u], mjBIAS_NONE);
   }
   EXPECT_EQ(actual, expected);
-  for (int side = 0; side < 2; ++side)
-    for (const char* n : {"hip_yaw", "hip_roll", "hip_pitch", "knee", "motor_a", "motor_b"}) {
-      const std::string name = std::string(side == 0 ? "l_" : "r_") + n;
-      EXPECT_GE(mj_name2id(m_, mjOBJ_ACTUATOR, name.c_str()), 0) << name;
-    }
 }
 
-TEST_F(MujocoBiped, OnlyTheEightFootSpheresCollideWithTheFloor) {
-  const auto geo = robots::bipedGeometry();
+TYPED_TEST(MujocoDynamics, OnlyTheEightFootSpheresCollideWithTheFloor) {
+  using R = TypeParam;
+  const mjModel* m_ = this->m_;
+  mjData* d_ = this->d_;
+  const auto geo = R::geometry();
   const int floor = mj_name2id(m_, mjOBJ_GEOM, "floor");
   ASSERT_GE(floor, 0);
   EXPECT_EQ(m_->geom_type[floor], mjGEOM_PLANE);
@@ -235,7 +181,7 @@ TEST_F(MujocoBiped, OnlyTheEightFootSpheresCollideWithTheFloor) {
       ASSERT_GE(g, 0) << name;
       spheres.insert(g);
       EXPECT_EQ(m_->geom_type[g], mjGEOM_SPHERE);
-      EXPECT_EQ(m_->geom_bodyid[g], body_[std::size_t(robots::BipedBodies::foot[side])]);
+      EXPECT_EQ(m_->geom_bodyid[g], this->body_[std::size_t(R::kFeet[side])]);
       // The sphere's lowest point along the foot's -z is the sole vertex.
       const double r = m_->geom_size[3 * g];
       const Vector3 lowest(m_->geom_pos[3 * g], m_->geom_pos[3 * g + 1], m_->geom_pos[3 * g + 2] - r);
@@ -264,7 +210,7 @@ TEST_F(MujocoBiped, OnlyTheEightFootSpheresCollideWithTheFloor) {
   const int key = mj_name2id(m_, mjOBJ_KEY, "stand");
   ASSERT_GE(key, 0);
   mj_resetDataKeyframe(m_, d_, key);
-  d_->qpos[qadr_[0] + 2] -= 1e-3;
+  d_->qpos[this->mj.map.qposAdr(0) + 2] -= 1e-3;
   mj_forward(m_, d_);
   EXPECT_EQ(d_->ncon, 8);
   for (int c = 0; c < d_->ncon; ++c) {
@@ -278,65 +224,84 @@ TEST_F(MujocoBiped, OnlyTheEightFootSpheresCollideWithTheFloor) {
   }
 }
 
-TEST_F(MujocoBiped, LoopClosuresAreSatisfiedAtTheStandPose) {
-  const auto geo = robots::bipedGeometry();
-  using B = robots::BipedBodies;
-  ASSERT_EQ(m_->neq, 4);
+TYPED_TEST(MujocoDynamics, LoopClosuresAreSatisfiedAtTheStandPose) {
+  using R = TypeParam;
+  using Tree = typename TestFixture::Tree;
+  using Loops = typename TestFixture::Loops;
+  constexpr int NV = Tree::NV;
+  const mjModel* m_ = this->m_;
+  mjData* d_ = this->d_;
+  const auto& lm = this->lm_;
+  auto& data_ = this->data_;
+  ASSERT_EQ(m_->neq, Loops::NL);
   const int key = mj_name2id(m_, mjOBJ_KEY, "stand");
   ASSERT_GE(key, 0);
-  const Vec<NQ> q_stand = robots::bipedStandingConfiguration();
+  const auto q_stand = R::stand(this->model_, lm);
 
-  // qpos0 (the body pos of the free joint) and the keyframe are both the stand pose.
+  // qpos0 is the robot's assembly configuration (the root body pos/quat, joints zero), and the
+  // keyframe its stand pose, exactly.
   mj_resetData(m_, d_);
   std::vector<double> qpos0(d_->qpos, d_->qpos + m_->nq);
-  setState(q_stand, Vec<NV>::Zero());
+  this->setState(R::qpos0(), Vec<NV>::Zero());
   for (int k = 0; k < m_->nq; ++k) EXPECT_EQ(qpos0[std::size_t(k)], d_->qpos[k]) << "qpos0[" << k << "]";
+  this->setState(q_stand, Vec<NV>::Zero());
   for (int k = 0; k < m_->nq; ++k) EXPECT_EQ(m_->key_qpos[key * m_->nq + k], d_->qpos[k]) << "key qpos[" << k << "]";
 
   mj_resetDataKeyframe(m_, d_, key);
   mj_forward(m_, d_);  // equalities enabled
-  forwardKinematics(model_, data_, q_stand);
+  forwardKinematics(this->model_, data_, q_stand);
   WorstError w_mj("closure residual at stand (MuJoCo)"), w_ours("closure residual at stand (spwbc)"),
-      w_efc("efc_pos of connect rows at stand");
-  for (int side = 0; side < 2; ++side)
-    for (int r = 0; r < 2; ++r) {
-      const int rod = r == 0 ? B::rod_a[side] : B::rod_b[side], foot = B::foot[side];
-      const std::string name = std::string(side == 0 ? "l_" : "r_") + "loop_" + (r == 0 ? "a" : "b");
-      const int e = mj_name2id(m_, mjOBJ_EQUALITY, name.c_str());
-      ASSERT_GE(e, 0) << name;
-      EXPECT_EQ(m_->eq_type[e], mjEQ_CONNECT);
-      EXPECT_EQ(m_->eq_obj1id[e], body_[std::size_t(rod)]);
-      EXPECT_EQ(m_->eq_obj2id[e], body_[std::size_t(foot)]);
-      const Vector3 tip(0, 0, -geo.ankle[side].rod_length[r]);
-      const Vector3 anchor1(m_->eq_data[mjNEQDATA * e], m_->eq_data[mjNEQDATA * e + 1], m_->eq_data[mjNEQDATA * e + 2]);
-      const Vector3 anchor2(m_->eq_data[mjNEQDATA * e + 3], m_->eq_data[mjNEQDATA * e + 4], m_->eq_data[mjNEQDATA * e + 5]);
-      EXPECT_EQ(anchor1, tip) << name;
-      // MuJoCo derives the foot-side anchor from qpos0: it must be the designed attachment point.
-      EXPECT_LT((anchor2 - geo.ankle[side].foot_attach[r]).norm(), 1e-12) << name;
-      auto worldPoint = [&](int b, const Vector3& x) {
-        Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(d_->xmat + 9 * b);
-        return Vector3(R * x + Eigen::Map<const Vector3>(d_->xpos + 3 * b));
-      };
-      w_mj.add((worldPoint(body_[std::size_t(rod)], tip) - worldPoint(body_[std::size_t(foot)], geo.ankle[side].foot_attach[r])).norm());
-      w_ours.add((data_.oMi[std::size_t(rod)].actPoint(tip) - data_.oMi[std::size_t(foot)].actPoint(geo.ankle[side].foot_attach[r])).norm());
-    }
+      w_efc("efc_pos of connect rows at stand"), w_anchor("connect anchor2 vs successor closure point");
+  auto worldPoint = [&](int b, const Vector3& x) {
+    Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> Rb(d_->xmat + 9 * b);
+    return Vector3(Rb * x + Eigen::Map<const Vector3>(d_->xpos + 3 * b));
+  };
+  for (int l = 0; l < Loops::NL; ++l) {
+    const auto li = std::size_t(l);
+    const int pred = Loops::preds[li], succ = Loops::succs[li];
+    const int e = this->mj.equality(lm, l);
+    ASSERT_GE(e, 0) << lm.names[li];
+    EXPECT_EQ(m_->eq_type[e], mjEQ_CONNECT);
+    EXPECT_EQ(m_->eq_obj1id[e], this->body_[std::size_t(pred)]);
+    EXPECT_EQ(m_->eq_obj2id[e], this->body_[std::size_t(succ)]);
+    EXPECT_EQ(m_->eq_solref[mjNREF * e], 0.001);  // the stiff closures are in the MJCF itself
+    EXPECT_EQ(m_->eq_solimp[mjNIMP * e], 0.999);
+    const Vector3& p_pred = lm.predPlacement[li].p;
+    const Vector3& p_succ = lm.succPlacement[li].p;
+    const Vector3 anchor1(m_->eq_data[mjNEQDATA * e], m_->eq_data[mjNEQDATA * e + 1], m_->eq_data[mjNEQDATA * e + 2]);
+    const Vector3 anchor2(m_->eq_data[mjNEQDATA * e + 3], m_->eq_data[mjNEQDATA * e + 4], m_->eq_data[mjNEQDATA * e + 5]);
+    EXPECT_EQ(anchor1, p_pred) << lm.names[li];
+    // MuJoCo derives the successor-side anchor from qpos0: it must be the designed closure point.
+    w_anchor.add((anchor2 - p_succ).norm());
+    w_mj.add((worldPoint(this->body_[std::size_t(pred)], p_pred) - worldPoint(this->body_[std::size_t(succ)], p_succ)).norm());
+    w_ours.add((data_.oMi[std::size_t(pred)].actPoint(p_pred) - data_.oMi[std::size_t(succ)].actPoint(p_succ)).norm());
+  }
   int connect_rows = 0;
   for (int k = 0; k < d_->nefc; ++k)
     if (d_->efc_type[k] == mjCNSTR_EQUALITY) {
       ++connect_rows;
       w_efc.add(std::abs(d_->efc_pos[k]));
     }
-  EXPECT_EQ(connect_rows, 12);
-  EXPECT_LT(w_mj.value(), 1e-12);
-  EXPECT_LT(w_ours.value(), 1e-12);
-  EXPECT_LT(w_efc.value(), 1e-12);
+  EXPECT_EQ(connect_rows, 3 * Loops::NL);
+  // Biped: closed by construction (measured 1.7e-17); humanoid: the stand pose is solved by the
+  // inverse position solver (tolerance 1e-12; measured 1.7e-16 for all four).
+  EXPECT_LT(w_anchor.value(), 1e-15);
+  EXPECT_LT(w_mj.value(), 2e-15);
+  EXPECT_LT(w_ours.value(), 2e-15);
+  EXPECT_LT(w_efc.value(), 2e-15);
 }
 
 // ---------------------------------------------------------------------------------------------
 // Kinematics: body poses, body velocities, Jacobians, centre of mass and its Jacobian.
 
-TEST_F(MujocoBiped, KinematicsMatchAtRandomConfigurations) {
-  treeOnly();
+TYPED_TEST(MujocoDynamics, KinematicsMatchAtRandomConfigurations) {
+  using Tree = typename TestFixture::Tree;
+  constexpr int NB = Tree::NB, NQ = Tree::NQ, NV = Tree::NV;
+  const auto& model_ = this->model_;
+  auto& data_ = this->data_;
+  const mjModel* m_ = this->m_;
+  const mjData* d_ = this->d_;
+  this->treeOnly();
   std::mt19937 rng(spwbc::test::kSeed);
   WorstError w_pos("body xpos vs oMi.p"), w_rot("body xmat vs oMi.R"), w_quat("body xquat vs oMi.R"),
       w_vel("body velocity (local) vs mj_objectVelocity"), w_jac("body Jacobian LWA vs mj_jacBody P"),
@@ -347,14 +312,14 @@ TEST_F(MujocoBiped, KinematicsMatchAtRandomConfigurations) {
   MatX jacp(3, m_->nv), jacr(3, m_->nv), Jmj(6, m_->nv);
   Mat<6, NV> J;
   for (int s = 0; s < kSamples; ++s) {
-    randomState(rng, q, v, a);
-    setState(q, v);
-    mj_forward(m_, d_);
-    const MatX Pq = P(q);
+    this->randomState(rng, q, v, a);
+    this->setState(q, v);
+    mj_forward(m_, this->d_);
+    const MatX Pq = this->P(q);
     forwardKinematics(model_, data_, q, v);
     for (int i = 0; i < NB; ++i) {
       const auto b = std::size_t(i);
-      const int mb = body_[b];
+      const int mb = this->body_[b];
       const Eigen::Map<const Vector3> xpos(d_->xpos + 3 * mb);
       const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> xmat(d_->xmat + 9 * mb);
       const Quaternion xq(d_->xquat[4 * mb], d_->xquat[4 * mb + 1], d_->xquat[4 * mb + 2], d_->xquat[4 * mb + 3]);
@@ -368,20 +333,19 @@ TEST_F(MujocoBiped, KinematicsMatchAtRandomConfigurations) {
     }
     computeJointJacobians(model_, data_, q);
     for (int i = 0; i < NB; ++i) {
-      const auto b = std::size_t(i);
       getFrameJacobian(model_, data_, i, SE3(), ReferenceFrame::LocalWorldAligned, J);
-      mj_jacBody(m_, d_, jacp.data(), jacr.data(), body_[b]);
+      mj_jacBody(m_, d_, jacp.data(), jacr.data(), this->body_[std::size_t(i)]);
       Jmj << jacr, jacp;
       w_jac.add(relError(J, Jmj * Pq));
     }
     const Vector3 com = jacobianCenterOfMass(model_, data_, q);
     w_com.add(relError(com, Eigen::Map<const Vector3>(d_->subtree_com)));  // world body: whole robot
     for (int i = 0; i < NB; ++i) {
-      const auto b = std::size_t(i);
-      w_com.add(relError(data_.com[b], Eigen::Map<const Vector3>(d_->subtree_com + 3 * body_[b])));
-      w_mass.add(std::abs(data_.mass[b] - m_->body_subtreemass[body_[b]]) / std::max(1.0, m_->body_subtreemass[body_[b]]));
+      const int mb = this->body_[std::size_t(i)];
+      w_com.add(relError(data_.com[std::size_t(i)], Eigen::Map<const Vector3>(d_->subtree_com + 3 * mb)));
+      w_mass.add(std::abs(data_.mass[std::size_t(i)] - m_->body_subtreemass[mb]) / std::max(1.0, m_->body_subtreemass[mb]));
     }
-    mj_jacSubtreeCom(m_, d_, jacp.data(), body_[0]);
+    mj_jacSubtreeCom(m_, this->d_, jacp.data(), this->body_[0]);
     w_jcom.add(relError(data_.Jcom, jacp * Pq));
   }
   for (const WorstError* w : {&w_pos, &w_rot, &w_quat, &w_vel, &w_jac, &w_com, &w_jcom, &w_mass})
@@ -392,8 +356,14 @@ TEST_F(MujocoBiped, KinematicsMatchAtRandomConfigurations) {
 // ---------------------------------------------------------------------------------------------
 // Dynamics: H (CRBA), C + g (non-linear effects) and RNEA with a non-zero v̇.
 
-TEST_F(MujocoBiped, DynamicsMatchAtRandomStates) {
-  treeOnly();
+TYPED_TEST(MujocoDynamics, DynamicsMatchAtRandomStates) {
+  using Tree = typename TestFixture::Tree;
+  constexpr int NB = Tree::NB, NQ = Tree::NQ, NV = Tree::NV;
+  const auto& model_ = this->model_;
+  auto& data_ = this->data_;
+  const mjModel* m_ = this->m_;
+  mjData* d_ = this->d_;
+  this->treeOnly();
   std::mt19937 rng(spwbc::test::kSeed + 1);
   WorstError w_H("H vs Pt fullM P"), w_nle("C+g vs Pt (qfrc_bias + H_mj Pdot v)"),
       w_g("g vs Pt qfrc_bias (v = 0)"), w_rnea("RNEA vs Pt mj_rne(qacc = P a + Pdot v)"),
@@ -402,19 +372,19 @@ TEST_F(MujocoBiped, DynamicsMatchAtRandomStates) {
   Vec<NV> v, a;
   VecX res(m_->nv);
   for (int s = 0; s < kSamples; ++s) {
-    randomState(rng, q, v, a);
-    const MatX Pq = P(q);
-    const VecX pdv = Pdot_v(q, v);
+    this->randomState(rng, q, v, a);
+    const MatX Pq = this->P(q);
+    const VecX pdv = this->Pdot_v(q, v);
 
     // Gravity alone (v = 0).
-    setState(q, Vec<NV>::Zero());
+    this->setState(q, Vec<NV>::Zero());
     mj_forward(m_, d_);
     computeGeneralizedGravity(model_, data_, q);
     w_g.add(relError(data_.g, Pq.transpose() * Eigen::Map<const VecX>(d_->qfrc_bias, m_->nv)));
 
-    setState(q, v);
+    this->setState(q, v);
     mj_forward(m_, d_);
-    const MatX Hmj = fullM();
+    const MatX Hmj = this->fullM();
     crba(model_, data_, q);
     w_H.add(relError(data_.M, Pq.transpose() * Hmj * Pq));
 
@@ -437,10 +407,10 @@ TEST_F(MujocoBiped, DynamicsMatchAtRandomStates) {
     for (int i = 0; i < NB; ++i) {
       const auto b = std::size_t(i);
       mjtNum acc[6];
-      mj_objectAcceleration(m_, d_, mjOBJ_XBODY, body_[b], acc, 1);
+      mj_objectAcceleration(m_, d_, mjOBJ_XBODY, this->body_[b], acc, 1);
       Motion expected = data_.a[b];
-      expected.tail<3>() += data_.v[b].head<3>().cross(data_.v[b].tail<3>()) -
-                            data_.oMi[b].R.transpose() * model_.gravity;
+      expected.template tail<3>() += data_.v[b].template head<3>().cross(data_.v[b].template tail<3>()) -
+                                     data_.oMi[b].R.transpose() * model_.gravity;
       w_acc.add(relError(expected, Eigen::Map<const Vector6>(acc)));
     }
   }
@@ -451,42 +421,47 @@ TEST_F(MujocoBiped, DynamicsMatchAtRandomStates) {
 // The <connect> rows MuJoCo builds (efc_pos, efc_J) equal the spwbc point residuals and point
 // Jacobians at random (not assembled) configurations: the reference for the loops layer.
 
-TEST_F(MujocoBiped, ConnectRowsMatchPointJacobians) {
-  m_->opt.disableflags |= mjDSBL_CONTACT;  // equalities on
-  const auto geo = robots::bipedGeometry();
-  using B = robots::BipedBodies;
+TYPED_TEST(MujocoDynamics, ConnectRowsMatchPointJacobians) {
+  using Tree = typename TestFixture::Tree;
+  using Loops = typename TestFixture::Loops;
+  constexpr int NQ = Tree::NQ, NV = Tree::NV;
+  const auto& model_ = this->model_;
+  auto& data_ = this->data_;
+  const auto& lm = this->lm_;
+  const mjModel* m_ = this->m_;
+  mjData* d_ = this->d_;
+  this->m_->opt.disableflags |= mjDSBL_CONTACT;  // equalities on
   std::mt19937 rng(spwbc::test::kSeed + 2);
   WorstError w_pos("connect efc_pos vs spwbc point residual"), w_J("connect efc_J P vs spwbc Jp1 - Jp2");
   Vec<NQ> q;
   Vec<NV> v, a;
   Mat<3, NV> J1, J2;
   for (int s = 0; s < kSamples; ++s) {
-    randomState(rng, q, v, a);
-    setState(q, v);
+    this->randomState(rng, q, v, a);
+    this->setState(q, v);
     mj_forward(m_, d_);
-    const MatX Pq = P(q);
+    const MatX Pq = this->P(q);
     computeJointJacobians(model_, data_, q);
     Eigen::Map<const MatX> efcJ(d_->efc_J, d_->nefc, m_->nv);
     int found = 0;
-    for (int side = 0; side < 2; ++side)
-      for (int r = 0; r < 2; ++r) {
-        const int rod = r == 0 ? B::rod_a[side] : B::rod_b[side], foot = B::foot[side];
-        const std::string name = std::string(side == 0 ? "l_" : "r_") + "loop_" + (r == 0 ? "a" : "b");
-        const int e = mj_name2id(m_, mjOBJ_EQUALITY, name.c_str());
-        const Vector3 tip(0, 0, -geo.ankle[side].rod_length[r]);
-        const Vector3& att = geo.ankle[side].foot_attach[r];
-        int row = -1;
-        for (int k = 0; k < d_->nefc; ++k)
-          if (d_->efc_type[k] == mjCNSTR_EQUALITY && d_->efc_id[k] == e) { row = k; break; }
-        ASSERT_GE(row, 0) << name;
-        ++found;
-        const Vector3 res = data_.oMi[std::size_t(rod)].actPoint(tip) - data_.oMi[std::size_t(foot)].actPoint(att);
-        w_pos.add(relError(res, Vector3(d_->efc_pos[row], d_->efc_pos[row + 1], d_->efc_pos[row + 2])));
-        getPointJacobian(model_, data_, rod, tip, J1);
-        getPointJacobian(model_, data_, foot, att, J2);
-        w_J.add(relError(Mat<3, NV>(J1 - J2), MatX(efcJ.middleRows(row, 3) * Pq)));
-      }
-    EXPECT_EQ(found, 4);
+    for (int l = 0; l < Loops::NL; ++l) {
+      const auto li = std::size_t(l);
+      const int pred = Loops::preds[li], succ = Loops::succs[li];
+      const int e = this->mj.equality(lm, l);
+      const Vector3& p1 = lm.predPlacement[li].p;
+      const Vector3& p2 = lm.succPlacement[li].p;
+      int row = -1;
+      for (int k = 0; k < d_->nefc; ++k)
+        if (d_->efc_type[k] == mjCNSTR_EQUALITY && d_->efc_id[k] == e) { row = k; break; }
+      ASSERT_GE(row, 0) << lm.names[li];
+      ++found;
+      const Vector3 res = data_.oMi[std::size_t(pred)].actPoint(p1) - data_.oMi[std::size_t(succ)].actPoint(p2);
+      w_pos.add(relError(res, Vector3(d_->efc_pos[row], d_->efc_pos[row + 1], d_->efc_pos[row + 2])));
+      getPointJacobian(model_, data_, pred, p1, J1);
+      getPointJacobian(model_, data_, succ, p2, J2);
+      w_J.add(relError(Mat<3, NV>(J1 - J2), MatX(efcJ.middleRows(row, 3) * Pq)));
+    }
+    EXPECT_EQ(found, Loops::NL);
   }
   EXPECT_LE(w_pos.value(), kTol);
   EXPECT_LE(w_J.value(), kTol);

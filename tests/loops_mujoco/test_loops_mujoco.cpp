@@ -1,246 +1,207 @@
-// Loop Jacobians and forward closed-loop kinematics against MuJoCo 2.2.2 on models/biped.xml.
+// Loop Jacobians and forward closed-loop kinematics against MuJoCo 2.2.2 on the reference robots'
+// MJCFs (typed tests over the biped and the humanoid, mujoco_robots.hpp).
 //
-// Conventions (looked up by name, never assumed):
-//   qpos: free joint [p; w x y z], ball [w x y z]; ours [p; x y z w], [x y z w].
-//   qvel: free joint [ṗ (world); ω_b]; ours [ω_b; v_b = Rᵀ ṗ]; everything else identical.
-//   v_mj = P v with P = identity except the free-joint block: qvel[0:3] = R v_b, qvel[3:6] = ω_b.
-//   A <connect> equality (body1 = rod, anchor (0,0,-L) in the rod frame; body2 = foot, anchor
-//   placed at compile time from qpos0 = our neutral configuration) has 3 efc rows: the world
-//   velocity of body1's anchor minus body2's, w.r.t. qvel. Ours: φ = foot point - rod end, so
-//   J_l = -efc_J P (row blocks of the loop with the same name order).
+// Conventions: the state map of examples/sim/mujoco_state.hpp (v_mj = P v). A <connect> equality
+// (body1 = the loop's predecessor, anchor = its closure point; body2 = the successor, anchor placed
+// by MuJoCo from qpos0, where the loops are closed) has 3 efc rows: the world velocity of body1's
+// anchor minus body2's, w.r.t. qvel. Ours: the translational rows of φ = successor point -
+// predecessor point (a spherical closure's 3 rows, a revolute closure's last 3 of 5), so those rows
+// of J_l = -efc_J P. The 2 rotational rows of the humanoid's knee (revolute) closures have no
+// MuJoCo counterpart (the planar parallelogram needs none); tests/loops checks them against
+// finite differences.
 #include <mujoco/mujoco.h>
 
 #include <cmath>
 #include <cstring>
-#include <vector>
+#include <memory>
 #include <random>
 #include <string>
+#include <vector>
 
-#include "spwbc/robots/biped_loops.hpp"
+#include "mujoco_robots.hpp"
 #include "test_utils.hpp"
 
 namespace {
 
 using namespace spwbc;
-using namespace spwbc::robots;
 using spwbc::test::WorstError;
-constexpr int NB = BipedTree::NB, NQ = BipedTree::NQ, NV = BipedTree::NV;
 using MatX = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
+template <class R>
 class MujocoLoops : public ::testing::Test {
  protected:
+  using Tree = typename R::Tree;
+  using Loops = typename R::Loops;
+  static constexpr int NB = Tree::NB, NQ = Tree::NQ, NV = Tree::NV;
   void SetUp() override {
-    const std::string path = std::string(SPWBC_SOURCE_DIR) + "/models/biped.xml";
-    char err[1024] = "";
-    m_ = mj_loadXML(path.c_str(), nullptr, err, sizeof(err));
-    ASSERT_NE(m_, nullptr) << "mj_loadXML(" << path << "): " << err;
-    d_ = mj_makeData(m_);
-    ASSERT_EQ(m_->nq, NQ);
-    ASSERT_EQ(m_->nv, NV);
-    for (int i = 0; i < NB; ++i) {
-      const int j = mj_name2id(m_, mjOBJ_JOINT, model_.names[std::size_t(i)]);
-      ASSERT_GE(j, 0) << model_.names[std::size_t(i)];
-      qadr_[std::size_t(i)] = m_->jnt_qposadr[j];
-      dadr_[std::size_t(i)] = m_->jnt_dofadr[j];
+    ASSERT_TRUE(mj.ok()) << mj.error;
+    for (int l = 0; l < Loops::NL; ++l) {
+      eq_[std::size_t(l)] = mj.equality(lm_, l);
+      ASSERT_GE(eq_[std::size_t(l)], 0) << lm_.names[std::size_t(l)];
+      ASSERT_EQ(mj.m->eq_type[eq_[std::size_t(l)]], mjEQ_CONNECT);
+      ASSERT_EQ(mj.m->eq_obj1id[eq_[std::size_t(l)]], mj.map.body(Loops::preds[std::size_t(l)]));
+      ASSERT_EQ(mj.m->eq_obj2id[eq_[std::size_t(l)]], mj.map.body(Loops::succs[std::size_t(l)]));
     }
-    // Connect equalities by loop name: "l_rod_a" ↔ "l_loop_a", …
-    const char* eqNames[4] = {"l_loop_a", "l_loop_b", "r_loop_a", "r_loop_b"};
-    for (int l = 0; l < 4; ++l) {
-      eq_[l] = mj_name2id(m_, mjOBJ_EQUALITY, eqNames[l]);
-      ASSERT_GE(eq_[l], 0) << eqNames[l];
-      ASSERT_EQ(m_->eq_type[eq_[l]], mjEQ_CONNECT);
-      ASSERT_STREQ(mj_id2name(m_, mjOBJ_BODY, m_->eq_obj1id[eq_[l]]), model_.names[std::size_t(BipedLoops::preds[std::size_t(l)])]);
-      ASSERT_STREQ(mj_id2name(m_, mjOBJ_BODY, m_->eq_obj2id[eq_[l]]), model_.names[std::size_t(BipedLoops::succs[std::size_t(l)])]);
-    }
-    m_->opt.jacobian = mjJAC_DENSE;
-    m_->opt.disableflags |= mjDSBL_CONTACT;
+    mj.m->opt.jacobian = mjJAC_DENSE;
+    mj.m->opt.disableflags |= mjDSBL_CONTACT;
   }
-  void TearDown() override {
-    if (d_) mj_deleteData(d_);
-    if (m_) mj_deleteModel(m_);
-  }
-  void toMujoco(const Vec<NQ>& q, const Vec<NV>& v) {
-    staticFor<NB>([&](auto I) {
-      constexpr int i = I;
-      using J = typename BipedTree::template JointAt<i>;
-      const int qa = qadr_[i], da = dadr_[i], iq = BipedTree::idx_q[i], iv = BipedTree::idx_v[i];
-      if constexpr (J::kind == JointKind::FreeFlyer) {
-        const Quaternion qu(q[iq + 6], q[iq + 3], q[iq + 4], q[iq + 5]);
-        for (int k = 0; k < 3; ++k) d_->qpos[qa + k] = q[iq + k];
-        d_->qpos[qa + 3] = qu.w(); d_->qpos[qa + 4] = qu.x(); d_->qpos[qa + 5] = qu.y(); d_->qpos[qa + 6] = qu.z();
-        const Vector3 pd = qu.normalized().toRotationMatrix() * v.segment<3>(iv + 3);
-        for (int k = 0; k < 3; ++k) { d_->qvel[da + k] = pd[k]; d_->qvel[da + 3 + k] = v[iv + k]; }
-      } else if constexpr (J::kind == JointKind::Spherical) {
-        d_->qpos[qa] = q[iq + 3]; d_->qpos[qa + 1] = q[iq]; d_->qpos[qa + 2] = q[iq + 1]; d_->qpos[qa + 3] = q[iq + 2];
-        for (int k = 0; k < 3; ++k) d_->qvel[da + k] = v[iv + k];
-      } else {
-        d_->qpos[qa] = q[iq];
-        d_->qvel[da] = v[iv];
-      }
-    });
-  }
-  void fromMujoco(Vec<NQ>& q) const {
-    staticFor<NB>([&](auto I) {
-      constexpr int i = I;
-      using J = typename BipedTree::template JointAt<i>;
-      const int qa = qadr_[i], iq = BipedTree::idx_q[i];
-      if constexpr (J::kind == JointKind::FreeFlyer) {
-        for (int k = 0; k < 3; ++k) q[iq + k] = d_->qpos[qa + k];
-        q[iq + 3] = d_->qpos[qa + 4]; q[iq + 4] = d_->qpos[qa + 5]; q[iq + 5] = d_->qpos[qa + 6]; q[iq + 6] = d_->qpos[qa + 3];
-      } else if constexpr (J::kind == JointKind::Spherical) {
-        q[iq] = d_->qpos[qa + 1]; q[iq + 1] = d_->qpos[qa + 2]; q[iq + 2] = d_->qpos[qa + 3]; q[iq + 3] = d_->qpos[qa];
-      } else {
-        q[iq] = d_->qpos[qa];
-      }
-    });
-  }
-  /// P: our v → MuJoCo qvel (columns in our order, rows in MuJoCo's).
-  MatX mapP(const Vec<NQ>& q) const {
-    MatX P = MatX::Zero(NV, NV);
-    staticFor<NB>([&](auto I) {
-      constexpr int i = I;
-      using J = typename BipedTree::template JointAt<i>;
-      const int da = dadr_[i], iv = BipedTree::idx_v[i], iq = BipedTree::idx_q[i];
-      if constexpr (J::kind == JointKind::FreeFlyer) {
-        const Quaternion qu(q[iq + 6], q[iq + 3], q[iq + 4], q[iq + 5]);
-        P.block<3, 3>(da, iv + 3) = qu.normalized().toRotationMatrix();
-        P.block<3, 3>(da + 3, iv) = Matrix3::Identity();
-      } else {
-        for (int k = 0; k < J::NV; ++k) P(da + k, iv + k) = 1.0;
-      }
-    });
-    return P;
-  }
-
-  mjModel* m_ = nullptr;
-  mjData* d_ = nullptr;
-  BipedModel model_ = makeBipedModel();
-  BipedLoopModel lm_ = makeBipedLoopModel(model_);
-  std::array<int, NB> qadr_{}, dadr_{};
-  int eq_[4] = {};
+  Model<Tree> model_ = R::model();
+  LoopModel<Loops> lm_ = R::loops(model_);
+  test::MujocoRobot<R> mj{model_};
+  std::unique_ptr<Data<Tree>> data_ = std::make_unique<Data<Tree>>();
+  std::unique_ptr<LoopData<Loops>> ld_ = std::make_unique<LoopData<Loops>>();
+  std::array<int, std::size_t(Loops::NL)> eq_{};
 };
+TYPED_TEST_SUITE(MujocoLoops, test::ReferenceRobots, test::RobotName);
 
-TEST_F(MujocoLoops, LoopJacobianRowsEqualConnectEfcJ) {
-  static BipedData data;
-  BipedLoopData ld;
+TYPED_TEST(MujocoLoops, LoopJacobianRowsEqualConnectEfcJ) {
+  using R = TypeParam;
+  using Tree = typename TestFixture::Tree;
+  using Loops = typename TestFixture::Loops;
+  constexpr int NQ = Tree::NQ, NV = Tree::NV;
+  auto& data = *this->data_;
+  auto& ld = *this->ld_;
+  const auto& model = this->model_;
+  const auto& lm = this->lm_;
+  mjModel* m = this->mj.m;
+  mjData* d = this->mj.d;
   std::mt19937 rng(spwbc::test::kSeed);
-  WorstError wJ("J_l vs -efc_J P (connect rows)"), wPhi("phi vs -efc_pos (connect rows)");
+  WorstError wJ("J_l vs -efc_J P (connect rows), random q"), wPhi("phi vs -efc_pos (connect rows), random q");
+  WorstError wJc("J_l vs -efc_J P (connect rows), closed q"), wPhic("phi vs -efc_pos, closed q");
+  const Vec<NQ> stand = R::stand(model, lm);
   Vec<NQ> q;
-  for (int n = 0; n < 100; ++n) {
-    randomConfiguration(model_, rng, q);
-    if (n == 0) q = bipedStandingConfiguration();
-    toMujoco(q, Vec<NV>::Zero());
-    mj_forward(m_, d_);
-    computeJointJacobians(model_, data, q);
-    computeLoopJacobian(model_, data, lm_, ld);
-    const MatX P = mapP(q);
+  for (int n = 0; n < 200; ++n) {
+    // Even samples: anywhere in the joint limits (loops open); odd: random closed configurations
+    // around the stand pose (serial joints ±0.3 rad, parallel ones solved, eq. 7).
+    const bool closed = n % 2 == 1;
+    if (closed) {
+      ASSERT_TRUE(test::randomClosedConfiguration(model, data, lm, ld, stand, rng, q)) << n;
+    } else {
+      randomConfiguration(model, rng, q);
+    }
+    this->mj.map.toMujoco(q, Vec<NV>::Zero(), d);
+    mj_forward(m, d);
+    computeJointJacobians(model, data, q);
+    computeLoopJacobian(model, data, lm, ld);
+    const MatX P = this->mj.map.velocityMap(q);
     int found = 0;
-    for (int r = 0; r < d_->nefc; ++r) {
-      if (d_->efc_type[r] != mjCNSTR_EQUALITY) continue;
-      for (int l = 0; l < 4; ++l) {
-        if (d_->efc_id[r] != eq_[l]) continue;
-        // Rows of one connect are consecutive: x, y, z.
+    for (int r = 0; r < d->nefc; ++r) {
+      if (d->efc_type[r] != mjCNSTR_EQUALITY) continue;
+      for (int l = 0; l < Loops::NL; ++l) {
+        if (d->efc_id[r] != this->eq_[std::size_t(l)]) continue;
+        // Rows of one connect are consecutive: x, y, z, after the loop's rotational rows in ours.
         const int k = found % 3;
         ++found;
-        const Eigen::Map<const Eigen::Matrix<double, 1, Eigen::Dynamic>> row(d_->efc_J + std::size_t(r) * std::size_t(NV), NV);
+        const Eigen::Map<const Eigen::Matrix<double, 1, Eigen::Dynamic>> row(d->efc_J + std::size_t(r) * std::size_t(NV), NV);
         const Eigen::RowVectorXd mine = -(row * P);
-        const int ourRow = BipedLoops::row[std::size_t(l)] + k;
-        wJ.add((ld.J.row(ourRow) - mine).cwiseAbs().maxCoeff());
-        wPhi.add(std::abs(ld.phi[ourRow] + d_->efc_pos[r]));
+        const int ourRow = Loops::row[std::size_t(l)] + Loops::ncs[std::size_t(l)] - 3 + k;
+        (closed ? wJc : wJ).add((ld.J.row(ourRow) - mine).cwiseAbs().maxCoeff());
+        (closed ? wPhic : wPhi).add(std::abs(ld.phi[ourRow] + d->efc_pos[r]));
       }
     }
-    ASSERT_EQ(found, 12);
+    ASSERT_EQ(found, 3 * Loops::NL);
   }
-  EXPECT_LT(wJ.value(), 1e-12);
-  EXPECT_LT(wPhi.value(), 1e-12);
+  // Round-off of point Jacobians of O(1) m lever arms: measured 1e-15 (random) and 5e-16 (closed).
+  EXPECT_LT(wJ.value(), 1e-14);
+  EXPECT_LT(wPhi.value(), 1e-14);
+  EXPECT_LT(wJc.value(), 1e-14);
+  EXPECT_LT(wPhic.value(), 1e-14);
 }
 
-TEST_F(MujocoLoops, SettledPassiveJointsMatchForwardSolver) {
-  // Motors (and the rest of the serial robot) held at a pose every step; MuJoCo's soft connect
-  // constraints pull the passive joints (ankle pitch/roll, rods) closed. Gravity off, damping on
-  // the passive dofs so that they settle.
-  static BipedData data;
-  BipedLoopData ld;
-  m_->opt.gravity[0] = m_->opt.gravity[1] = m_->opt.gravity[2] = 0;
-  for (int k : BipedTree::passive_v) m_->dof_damping[dadr_[std::size_t(BipedTree::bodyOfV(k))] + (k - BipedTree::idx_v[std::size_t(BipedTree::bodyOfV(k))])] = 0.02;
+TYPED_TEST(MujocoLoops, SettledPassiveJointsMatchForwardSolver) {
+  // The actuated joints (and the base) held at a pose every step; MuJoCo's <connect> constraints
+  // pull the passive joints (biped: ankle pitch/roll, rods; humanoid: also the knee and the
+  // coupler) closed. Gravity off, damping (0.2 N·m·s/rad) on the passive dofs so that they settle.
+  using R = TypeParam;
+  using Tree = typename TestFixture::Tree;
+  using Loops = typename TestFixture::Loops;
+  constexpr int NB = Tree::NB, NQ = Tree::NQ, NV = Tree::NV;
+  auto& data = *this->data_;
+  auto& ld = *this->ld_;
+  const auto& model = this->model_;
+  const auto& lm = this->lm_;
+  const auto& map = this->mj.map;
+  mjModel* m = this->mj.m;
+  mjData* d = this->mj.d;
+  m->opt.gravity[0] = m->opt.gravity[1] = m->opt.gravity[2] = 0;
+  for (int k : Tree::passive_v) {
+    const int b = Tree::bodyOfV(k);
+    m->dof_damping[map.dofAdr(b) + (k - Tree::idx_v[std::size_t(b)])] = 0.2;
+  }
+  const Vec<NQ> stand = R::stand(model, lm);
   std::mt19937 rng(spwbc::test::kSeed);
   std::uniform_real_distribution<Scalar> u(-0.35, 0.35);
-  WorstError wAng("MuJoCo settled pitch/roll vs forward solver [rad]");
+  WorstError wAng("MuJoCo settled passive hinges vs forward solver [rad]");
   WorstError wRod("MuJoCo settled rod axes vs forward solver [rad]");
   WorstError wRes("MuJoCo settled |efc_pos| [m]");
   for (int n = 0; n < 10; ++n) {
-    Vec<NQ> q0 = bipedStandingConfiguration();
-    for (int s = 0; s < 2; ++s) {
-      q0[BipedAnkleIndex::q_motor_a(s)] = u(rng);
-      q0[BipedAnkleIndex::q_motor_b(s)] = u(rng);
+    Vec<NQ> q0 = stand;
+    for (int k : Tree::parallel_v) {  // the motors of the parallel mechanisms
+      const int b = Tree::bodyOfV(k);
+      if (Tree::actuations[std::size_t(b)] == Actuation::Actuated) q0[Tree::idx_q[std::size_t(b)]] += u(rng);
     }
-    // Ours, from the neutral passive guess.
+    // Ours, warm-started from the stand pose's passive values.
     Vec<NQ> qs = q0;
-    const LoopSolverResult r = solveForwardPosition(model_, data, lm_, ld, qs);
+    const LoopSolverResult r = solveForwardPosition(model, data, lm, ld, qs);
     ASSERT_TRUE(r.ok()) << to_string(r.status);
-    // MuJoCo: from the closed neutral pose, the held motors ramp to their targets over 1 s, then
-    // stay there for 6 s while the passive joints settle (damped).
-    mj_resetData(m_, d_);
-    toMujoco(bipedStandingConfiguration(), Vec<NV>::Zero());
-    std::vector<double> hold_q(std::size_t(m_->nq)), start_q(std::size_t(m_->nq));
-    for (int i = 0; i < m_->nq; ++i) start_q[std::size_t(i)] = d_->qpos[i];
+    // MuJoCo: from the closed stand pose, the held joints ramp to their targets over 1 s, then
+    // stay there for 9 s while the passive joints settle (damped).
+    mj_resetData(m, d);
+    map.toMujoco(stand, Vec<NV>::Zero(), d);
+    std::vector<double> start_q(d->qpos, d->qpos + m->nq), target_q(std::size_t(m->nq)), hold_q(std::size_t(m->nq));
+    {
+      std::vector<double> qv(std::size_t(m->nv));
+      map.toMujoco(q0, Vec<NV>::Zero(), target_q.data(), qv.data());
+    }
     auto holdFixed = [&] {
-      staticFor<NB>([&](auto I) {
-        constexpr int i = I;
-        constexpr bool held = BipedTree::kinds[i] == JointKind::FreeFlyer || BipedTree::actuations[i] == Actuation::Actuated;
-        if constexpr (held) {
-          using J = typename BipedTree::template JointAt<i>;
-          constexpr int nqm = J::kind == JointKind::FreeFlyer ? 7 : J::NQ;
-          for (int k = 0; k < nqm; ++k) d_->qpos[qadr_[i] + k] = hold_q[std::size_t(qadr_[i] + k)];
-          for (int k = 0; k < J::NV; ++k) d_->qvel[dadr_[i] + k] = 0;
-        }
-      });
+      for (int i = 0; i < NB; ++i) {
+        const auto b = std::size_t(i);
+        if (Tree::kinds[b] != JointKind::FreeFlyer && Tree::actuations[b] != Actuation::Actuated) continue;
+        const int nqm = Tree::kinds[b] == JointKind::FreeFlyer ? 7 : Tree::nqs[b];
+        for (int k = 0; k < nqm; ++k) d->qpos[map.qposAdr(i) + k] = hold_q[std::size_t(map.qposAdr(i) + k)];
+        for (int k = 0; k < Tree::nvs[b]; ++k) d->qvel[map.dofAdr(i) + k] = 0;
+      }
     };
-    std::vector<double> passive(std::size_t(m_->nq));
     const int ramp = 2000, total = 20000;
     for (int step = 0; step < total; ++step) {
       const double a = step < ramp ? 0.5 - 0.5 * std::cos(M_PI * step / ramp) : 1.0;
-      for (int i = 0; i < m_->nq; ++i) passive[std::size_t(i)] = d_->qpos[i];
-      std::vector<double> qvel(d_->qvel, d_->qvel + m_->nv);
-      toMujoco(q0, Vec<NV>::Zero());  // targets of the held joints
-      for (int i = 0; i < m_->nq; ++i) {
-        hold_q[std::size_t(i)] = (1 - a) * start_q[std::size_t(i)] + a * d_->qpos[i];
-        d_->qpos[i] = passive[std::size_t(i)];
-      }
-      for (int i = 0; i < m_->nv; ++i) d_->qvel[i] = qvel[std::size_t(i)];
-      if (n == 0 && step % 2000 == 0) {
-        double mx = 0;
-        for (int r2 = 0; r2 < d_->nefc; ++r2) mx = std::max(mx, std::abs(d_->efc_pos[r2]));
-        std::printf("step %d a %.3f efc %.3e pitch %.4f motor %.4f\n", step, a, mx, d_->qpos[qadr_[5]], d_->qpos[qadr_[7]]);
-      }
+      for (int i = 0; i < m->nq; ++i)
+        hold_q[std::size_t(i)] = (1 - a) * start_q[std::size_t(i)] + a * target_q[std::size_t(i)];
       holdFixed();
-      mj_step(m_, d_);
+      mj_step(m, d);
     }
     holdFixed();
-    mj_forward(m_, d_);
+    mj_forward(m, d);
     Vec<NQ> qm;
-    fromMujoco(qm);
-    for (int s = 0; s < 2; ++s) {
-      wAng.add(std::abs(qm[BipedAnkleIndex::q_pitch(s)] - qs[BipedAnkleIndex::q_pitch(s)]));
-      wAng.add(std::abs(qm[BipedAnkleIndex::q_roll(s)] - qs[BipedAnkleIndex::q_roll(s)]));
+    Vec<NV> vm;
+    map.fromMujoco(d, qm, vm);
+    for (int k : Loops::forward_v) {  // the passive loop DoFs: hinges by angle, balls by rod axis
+      const int b = Tree::bodyOfV(k);
+      if (Tree::kinds[std::size_t(b)] == JointKind::Revolute)
+        wAng.add(std::abs(qm[Tree::idx_q[std::size_t(b)]] - qs[Tree::idx_q[std::size_t(b)]]));
     }
     // Rod axes (the spin about the rod is free in both and not compared).
-    forwardKinematics(model_, data, qs);
-    std::array<Vector3, 4> axOurs;
-    for (int l = 0; l < 4; ++l) axOurs[std::size_t(l)] = data.oMi[std::size_t(BipedLoops::preds[std::size_t(l)])].R.col(2);
-    forwardKinematics(model_, data, qm);
-    for (int l = 0; l < 4; ++l) {
-      const Vector3 axMj = data.oMi[std::size_t(BipedLoops::preds[std::size_t(l)])].R.col(2);
-      wRod.add(std::acos(std::clamp(axMj.dot(axOurs[std::size_t(l)]), -1.0, 1.0)));
-    }
-    for (int r2 = 0; r2 < d_->nefc; ++r2)
-      if (d_->efc_type[r2] == mjCNSTR_EQUALITY) wRes.add(std::abs(d_->efc_pos[r2]));
+    std::vector<Vector3> axOurs;
+    forwardKinematics(model, data, qs);
+    for (int i = 0; i < NB; ++i)
+      if (Tree::kinds[std::size_t(i)] == JointKind::Spherical) axOurs.push_back(data.oMi[std::size_t(i)].R.col(2));
+    forwardKinematics(model, data, qm);
+    std::size_t j = 0;
+    for (int i = 0; i < NB; ++i)
+      if (Tree::kinds[std::size_t(i)] == JointKind::Spherical)
+      {  // the angle between the axes, by atan2 (acos loses half the digits near 0)
+        const Vector3 a = data.oMi[std::size_t(i)].R.col(2), b = axOurs[j++];
+        wRod.add(std::atan2(a.cross(b).norm(), a.dot(b)));
+      }
+    for (int r2 = 0; r2 < d->nefc; ++r2)
+      if (d->efc_type[r2] == mjCNSTR_EQUALITY) wRes.add(std::abs(d->efc_pos[r2]));
   }
-  // MuJoCo's constraints are soft (solref/solimp): the residual decays exponentially, so the
-  // comparison is limited by how far it has settled (|efc_pos| printed above).
-  EXPECT_LT(wRes.value(), 1e-6);
-  EXPECT_LT(wAng.value(), 1e-5);
-  EXPECT_LT(wRod.value(), 1e-5);
+  // MuJoCo's constraints are soft (solref/solimp): the residual decays, so the comparison is
+  // limited by how far it has settled. Measured after 10 s: |efc_pos| 4e-16 m, hinges 1.1e-12 rad
+XX
+  EXPECT_LT(wRes.value(), 5e-15);
+  EXPECT_LT(wAng.value(), 1e-11);
+  EXPECT_LT(wRod.value(), 1e-11);
 }
 
 }  // namespace

@@ -19,6 +19,7 @@
 
 #include "spwbc/robots/biped_stance.hpp"
 #include "spwbc/robots/biped_wbc.hpp"
+#include "spwbc/robots/humanoid_wbc.hpp"
 #include "spwbc/wbc/hold_references.hpp"
 
 using namespace spwbc;
@@ -207,11 +208,22 @@ BipedBench& biped() {
                       });
   return b;
 }
+using HumanoidBench = Bench<robots::HumanoidDescription, robots::HumanoidStack>;
+HumanoidBench& humanoid() {
+  static HumanoidBench b(robots::makeHumanoidModel(), robots::makeHumanoidLoopModel(robots::makeHumanoidModel()),
+                         robots::humanoidParameters(), [](const auto& m, const auto& l, auto& q) {
+                           static robots::HumanoidData data;
+                           static robots::HumanoidLoopData ld;
+                           return robots::humanoidStandingConfiguration(m, l, data, ld, q).ok();
+                         });
+  return b;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   registerRobot<BipedBench>("biped", biped);
+  registerRobot<HumanoidBench>("humanoid", humanoid);
   TableReporter rep;
   benchmark::RunSpecifiedBenchmarks(&rep);
 
@@ -220,6 +232,7 @@ int main(int argc, char** argv) {
                    "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   std::string js = "[\n";
   tableRows<BipedBench>("biped", rep, md, js);
+  tableRows<HumanoidBench>("humanoid", rep, md, js);
   if (js.size() > 2) js.erase(js.size() - 2, 1);  // the last comma
   js += "]\n";
   std::printf("\nTable V (medians; paper: i7-1195G7, qpOASES, JDT %.3f/%.3f/%.3f µs for DS/LS/NS)\n%s", 1.621, 1.423,

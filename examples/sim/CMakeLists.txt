@@ -10,13 +10,14 @@ endif()
 add_library(spwbc_sim INTERFACE)
 target_include_directories(spwbc_sim INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(spwbc_sim INTERFACE spwbc::spwbc mujoco::mujoco)
-target_compile_definitions(spwbc_sim INTERFACE SPWBC_BIPED_MJCF="${PROJECT_SOURCE_DIR}/models/biped.xml")
+target_compile_definitions(spwbc_sim INTERFACE SPWBC_BIPED_MJCF="${PROJECT_SOURCE_DIR}/models/biped.xml"
+  SPWBC_HUMANOID_MJCF="${PROJECT_SOURCE_DIR}/models/humanoid.xml")
 
 # The example biped_sim: standing, sway / squat tracking and the paper's ball disturbances under
 # RD-WBC, FD-WBC or DMC, for each reference robot. Each (robot, formulation) controller is compiled
 # in its own translation unit from controller.cpp (one wbc::Wbc type instantiates one HQP per
 # contact mode): they build in parallel, and an edit of biped_sim.cpp does not recompile them.
-set(SPWBC_SIM_PAIRS biped:RD:rd biped:FD:fd biped:DMC:dmc)
+set(SPWBC_SIM_PAIRS biped:RD:rd biped:FD:fd biped:DMC:dmc humanoid:RD:rd humanoid:FD:fd humanoid:DMC:dmc)
 set(_objs)
 foreach(_pair ${SPWBC_SIM_PAIRS})
   string(REPLACE ":" ";" _p ${_pair})
@@ -27,7 +28,8 @@ foreach(_pair ${SPWBC_SIM_PAIRS})
   target_link_libraries(sim_controller_${_robot}_${_name} PRIVATE spwbc::spwbc)
   target_include_directories(sim_controller_${_robot}_${_name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(sim_controller_${_robot}_${_name} PRIVATE SPWBC_SIM_ROBOT=${_robot}
-    SPWBC_SIM_FORMULATION=${_form} SPWBC_SIM_NAME="${_name}" SPWBC_BIPED_MJCF="${PROJECT_SOURCE_DIR}/models/biped.xml")
+    SPWBC_SIM_FORMULATION=${_form} SPWBC_SIM_NAME="${_name}" SPWBC_BIPED_MJCF="${PROJECT_SOURCE_DIR}/models/biped.xml"
+    SPWBC_HUMANOID_MJCF="${PROJECT_SOURCE_DIR}/models/humanoid.xml")
   target_compile_options(sim_controller_${_robot}_${_name} PRIVATE ${SPWBC_WARNINGS})
   list(APPEND _objs $<TARGET_OBJECTS:sim_controller_${_robot}_${_name}>)
 endforeach()

@@ -5,6 +5,7 @@
 /// controller.cpp. A robot struct is all the simulation loop (sim_loop.hpp) knows of a robot.
 #include <spwbc/robots/biped_stance.hpp>
 #include <spwbc/robots/biped_wbc.hpp>
+#include <spwbc/robots/humanoid_wbc.hpp>
 
 #include <cstring>
 #include <memory>
@@ -41,6 +42,25 @@ void driveGains(Vec<Tree::NV_ACTUATED>& kp, Vec<Tree::NV_ACTUATED>& kd) {
   }
 }
 
+struct humanoidRobot {
+  using Description = robots::HumanoidDescription;
+  using Stack = robots::HumanoidStack;
+  using Tree = robots::HumanoidTree;
+  static constexpr const char* name = "humanoid";
+  static constexpr const char* mjcf = SPWBC_HUMANOID_MJCF;
+  static constexpr int pelvis_frame = robots::HumanoidFrames::pelvis;
+  static constexpr int pelvis_body = robots::HumanoidBodies::pelvis;
+  static constexpr int foot_body[2] = {robots::HumanoidBodies::foot[0], robots::HumanoidBodies::foot[1]};
+  static Model<Tree> model() { return robots::makeHumanoidModel(); }
+  static LoopModel<robots::HumanoidLoops> loops(const Model<Tree>& m) { return robots::makeHumanoidLoopModel(m); }
+  static wbc::RobotParameters<Description> parameters() { return robots::humanoidParameters(); }
+  static bool stance(const Model<Tree>& m, const LoopModel<robots::HumanoidLoops>& l, Vec<Tree::NQ>& q) {
+    static robots::HumanoidData data;  // start-up only
+    static robots::HumanoidLoopData ld;
+    return robots::humanoidStandingConfiguration(m, l, data, ld, q).ok();
+  }
+};
+
 using BipedD = bipedRobot::Description;
 std::unique_ptr<SimController<BipedD>> makebipedRD(const Model<BipedD::Tree>&, const LoopModel<BipedD::Loops>&,
                                                    const wbc::RobotParameters<BipedD>&);
@@ -48,6 +68,14 @@ std::unique_ptr<SimController<BipedD>> makebipedFD(const Model<BipedD::Tree>&, c
                                                    const wbc::RobotParameters<BipedD>&);
 std::unique_ptr<SimController<BipedD>> makebipedDMC(const Model<BipedD::Tree>&, const LoopModel<BipedD::Loops>&,
                                                     const wbc::RobotParameters<BipedD>&);
+
+using HumanoidD = humanoidRobot::Description;
+std::unique_ptr<SimController<HumanoidD>> makehumanoidRD(const Model<HumanoidD::Tree>&, const LoopModel<HumanoidD::Loops>&,
+                                                         const wbc::RobotParameters<HumanoidD>&);
+std::unique_ptr<SimController<HumanoidD>> makehumanoidFD(const Model<HumanoidD::Tree>&, const LoopModel<HumanoidD::Loops>&,
+                                                         const wbc::RobotParameters<HumanoidD>&);
+std::unique_ptr<SimController<HumanoidD>> makehumanoidDMC(const Model<HumanoidD::Tree>&, const LoopModel<HumanoidD::Loops>&,
+                                                          const wbc::RobotParameters<HumanoidD>&);
 
 template <class R>
 std::unique_ptr<SimController<typename R::Description>> makeController(
@@ -57,6 +85,10 @@ std::unique_ptr<SimController<typename R::Description>> makeController(
     if (std::strcmp(f, "rd") == 0) return makebipedRD(m, l, p);
     if (std::strcmp(f, "fd") == 0) return makebipedFD(m, l, p);
     if (std::strcmp(f, "dmc") == 0) return makebipedDMC(m, l, p);
+  } else if constexpr (std::is_same_v<R, humanoidRobot>) {
+    if (std::strcmp(f, "rd") == 0) return makehumanoidRD(m, l, p);
+    if (std::strcmp(f, "fd") == 0) return makehumanoidFD(m, l, p);
+    if (std::strcmp(f, "dmc") == 0) return makehumanoidDMC(m, l, p);
   }
   return nullptr;
 }

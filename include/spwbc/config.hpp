@@ -11,6 +11,13 @@
 #else
 #define SPWBC_INLINE inline
 #endif
+/// Keeps a size-independent function out of line: compiled once per translation unit, not once per
+/// caller (the WBC's task bodies, called once per tick from every contact mode's problem).
+#if defined(__GNUC__) || defined(__clang__)
+#define SPWBC_NOINLINE __attribute__((noinline))
+#else
+#define SPWBC_NOINLINE
+#endif
 
 namespace spwbc {
 

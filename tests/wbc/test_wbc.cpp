@@ -27,42 +27,6 @@ static_assert(BipedDmc::PTree::NB == 13 && BipedDmc::PTree::NV == 18 && BipedDmc
 static_assert(BipedDmc::Problem<0>::NX == 18 + 32 && BipedDmc::Problem<3>::NX == 18);
 
 namespace {
-struct Checks {
-  Scalar base = 0, passive = 0, actuated = 0, loop_acc = 0, contact = 0, torque_excess = 0;
-};
-
-/// Independent residuals of a solution: H v̇ + C + g (RNEA) − J_lᵀ λ_l − Σ J_soleᵀ F − Sᵀ τ with the
-/// QP's unclamped torques τ; loop accelerations through the loop layer; sole accelerations.
-Checks check(WbcFixture& f, const Vec<39>& q, const Vec<34>& v, const WbcOutput& out, ContactPhase phase) {
-  Checks c;
-  Vec<34> e = rnea(f.model, f.data, q, v, out.vdot);
-  computeJointJacobians(f.model, f.data, q);
-  computeLoopJacobian(f.model, f.data, f.loops, f.ld);
-  e -= f.ld.J.transpose() * out.lambda_l;
-  for (int s = 0; s < 2; ++s) {
-    if (!wbc::inContact(phase, s)) continue;
-    const SE3& X = f.params.frame_placement[std::size_t(BipedFrames::sole[s])];
-    Mat<6, 34> Js;
-    computeJointJacobians(f.model, f.data, q);
-    getFrameJacobian(f.model, f.data, BipedBodies::foot[s], X, ReferenceFrame::LocalWorldAligned, Js);
-    e -= Js.transpose() * out.wrench[std::size_t(s)];
-    computeBiasAccelerations(f.model, f.data, q, v);
-    const Motion bias = frameBiasAcceleration(f.model, f.data, BipedBodies::foot[s], X, ReferenceFrame::LocalWorldAligned);
-    c.contact = std::max(c.contact, (Js * out.vdot + bias).norm());
-  }
-  for (int k : BipedTree::base_v) c.base = std::max(c.base, std::abs(e[k]));
-  for (int k : BipedTree::passive_v) c.passive = std::max(c.passive, std::abs(e[k]));
-  const Vec<12> lim = f.model.effortLimit(BipedTree::actuated_v);
-  for (int i = 0; i < 12; ++i) {
-    c.actuated = std::max(c.actuated, std::abs(e[BipedTree::actuated_v[std::size_t(i)]] - out.tau_unclamped[i]));
-    c.torque_excess = std::max(c.torque_excess, std::abs(out.tau_unclamped[i]) - lim[i]);
-  }
-  computeBiasAccelerations(f.model, f.data, q, v);
-  computeLoopBias(f.model, f.data, f.loops, f.ld);
-  c.loop_acc = (f.ld.J * out.vdot - f.ld.gamma).norm();
-  return c;
-}
-
 template <class Ctrl>
 void randomStates(WbcFixture& f, Ctrl& ctrl, const char* name, WorstError (&err)[5], Scalar& min_loop_violation,
                   int& degraded, int& n) {
@@ -78,7 +42,7 @@ void randomStates(WbcFixture& f, Ctrl& ctrl, const char* name, WorstError (&err)
       const auto st = ctrl.tick(q, v, ref, out);
       ASSERT_TRUE(st == wbc::WbcStatus::Ok || st == wbc::WbcStatus::Degraded) << name << " " << qp::to_string(out.qp_status);
       degraded += st == wbc::WbcStatus::Degraded;
-      const Checks c = check(f, q, v, out, ph);
+      const WbcChecks c = checkSolution<BipedDescription>(f.model, f.data, f.loops, f.ld, f.params, q, v, out, int(ph));
       err[0].add(c.base);
       err[1].add(c.passive);
       err[2].add(c.actuated);

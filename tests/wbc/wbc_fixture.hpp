@@ -4,8 +4,14 @@
 #include <random>
 
 #include "random_state.hpp"
+#include "wbc_checks.hpp"
 #include "spwbc/robots/biped_stance.hpp"
 #include "spwbc/robots/biped_wbc.hpp"
+
+// Instantiated once, in controllers_biped.cpp (compile time: one controller type is one HQP per mode).
+extern template class spwbc::wbc::Wbc<spwbc::robots::BipedDescription, spwbc::wbc::Formulation::RD, spwbc::robots::BipedStack>;
+extern template class spwbc::wbc::Wbc<spwbc::robots::BipedDescription, spwbc::wbc::Formulation::FD, spwbc::robots::BipedStack>;
+extern template class spwbc::wbc::Wbc<spwbc::robots::BipedDescription, spwbc::wbc::Formulation::DMC, spwbc::robots::BipedStack>;
 
 namespace spwbc::test {
 
@@ -27,22 +33,12 @@ struct WbcFixture {
            params.frame_placement[std::size_t(robots::BipedFrames::sole[s])];
   }
 
-  /// A closed random state near the bent-knee stance: serial joints perturbed, loops closed by the forward
-  /// solvers (passive from actuated), velocities consistent with the loops.
+  /// A closed random state near the bent-knee stance: actuated joints perturbed, loops closed by
+  /// the forward solvers (passive from actuated), velocities consistent with the loops.
   bool randomClosedState(Vec<39>& q, Vec<34>& v, Scalar amp = 0.15, Scalar vamp = 0.5) {
-    if (!robots::bipedCrouchedConfiguration(model, loops, q)) return false;
-    std::uniform_real_distribution<Scalar> u(-1, 1);
-    for (int k : robots::BipedTree::actuated_v) {
-      const int b = robots::BipedTree::bodyOfV(k);
-      const int iq = robots::BipedTree::idx_q[std::size_t(b)];
-      q[iq] += amp * u(rng);
-      q[iq] = std::clamp(q[iq], model.lowerPositionLimit[iq] + 0.05, model.upperPositionLimit[iq] - 0.05);
-    }
-    if (!solveForwardPosition(model, data, loops, ld, q).ok()) return false;
-    v.setZero();
-    for (int k = 0; k < 6; ++k) v[k] = vamp * u(rng);
-    for (int k : robots::BipedTree::actuated_v) v[k] = vamp * u(rng);
-    return solveForwardVelocity(model, data, loops, ld, q, v).ok();
+    Vec<39> q0;
+    if (!robots::bipedCrouchedConfiguration(model, loops, q0)) return false;
+    return randomClosedStateNear(model, data, loops, ld, q0, rng, q, v, amp, vamp);
   }
 };
 

@@ -99,7 +99,7 @@ struct ModeTraits {
 
 namespace detail {
 /// E of e(ξ) = E ξ + (C + g) from H, J_l and the closed contacts' J_oᵀ W_c (size-independent).
-inline void buildForceBalance(const TaskContext& c, const Scalar* H, Eigen::Map<Eigen::MatrixXd> E) {
+SPWBC_NOINLINE inline void buildForceBalance(const TaskContext& c, const Scalar* H, Eigen::Map<Eigen::MatrixXd> E) {
   const CMatMap Hm(H, c.nv, c.nv);
   E.setZero();
   for (int j = 0; j < c.nvd; ++j) E.col(j) = Hm.col(c.vsel[j]);

@@ -40,7 +40,7 @@ struct FloatingBaseDynamics {
   static constexpr TaskType type = TaskType::Equality;
   template <class P>
   static constexpr int rows = 6;
-  int fill(const TaskContext& c, MatRef A, VecRef b, int r) const {
+  SPWBC_NOINLINE int fill(const TaskContext& c, MatRef A, VecRef b, int r) const {
     const CMatMap E = c.Emat();
     for (int i = 0; i < 6; ++i) {
       A.row(r + i) = E.row(c.base_v[i]);
@@ -56,7 +56,7 @@ struct ContactNoSlip {
   static constexpr TaskType type = TaskType::Equality;
   template <class P>
   static constexpr int rows = P::closed_dims;
-  int fill(const TaskContext& c, MatRef A, VecRef b, int r) const {
+  SPWBC_NOINLINE int fill(const TaskContext& c, MatRef A, VecRef b, int r) const {
     const int r0 = r;
     for (int k = 0; k < c.ncontacts; ++k) {
       if (!c.contact_active[k]) continue;
@@ -74,7 +74,7 @@ struct LoopAcceleration {
   static constexpr TaskType type = TaskType::Equality;
   template <class P>
   static constexpr int rows = P::loop_accel ? P::NC : 0;
-  int fill(const TaskContext& c, MatRef A, VecRef b, int r) const {
+  SPWBC_NOINLINE int fill(const TaskContext& c, MatRef A, VecRef b, int r) const {
     if (!c.loop_accel) return 0;
     c.selectedColumns(c.loopJ(), 0, c.nc, 1.0, A, r);
     for (int i = 0; i < c.nc; ++i) b(r + i) = c.gamma[i];
@@ -87,7 +87,7 @@ struct ActuatorTorqueLimits {
   static constexpr TaskType type = TaskType::Inequality;
   template <class P>
   static constexpr int rows = P::NA;
-  int fill(const TaskContext& c, MatRef D, VecRef lo, VecRef hi, int r) const {
+  SPWBC_NOINLINE int fill(const TaskContext& c, MatRef D, VecRef lo, VecRef hi, int r) const {
     const CMatMap E = c.Emat();
     for (int i = 0; i < c.na; ++i) {
       const int dof = c.actuated_v[i];
@@ -105,7 +105,7 @@ struct FrictionPyramid {
   template <class P>
   static constexpr int rows = 0;
   Scalar max_coefficient = 2000.0;  ///< λ̄ [N]
-  void fill(const TaskContext& c, VecRef lb, VecRef ub) const {
+  SPWBC_NOINLINE void fill(const TaskContext& c, VecRef lb, VecRef ub) const {
     for (int j = c.ix_lc; j < c.nx; ++j) {
       lb(j) = 0.0;
       ub(j) = max_coefficient;
@@ -119,7 +119,7 @@ struct JointAccelerationLimits {
   template <class P>
   static constexpr int rows = P::NVD - 6;
   Scalar max_acceleration = 500.0;  ///< [rad/s²]
-  int fill(const TaskContext& c, MatRef D, VecRef lo, VecRef hi, int r) const {
+  SPWBC_NOINLINE int fill(const TaskContext& c, MatRef D, VecRef lo, VecRef hi, int r) const {
     for (int j = 6; j < c.nvd; ++j) {
       D(r + j - 6, j) = 1.0;
       lo(r + j - 6) = -max_acceleration;
@@ -138,7 +138,7 @@ struct PassiveZeroTorque {
   template <class P>
   static constexpr int rows = P::NP;
   Scalar weight = 10.0;
-  int fill(const TaskContext& c, MatRef A, VecRef b, int r) const {
+  SPWBC_NOINLINE int fill(const TaskContext& c, MatRef A, VecRef b, int r) const {
     const CMatMap E = c.Emat();
     for (int i = 0; i < c.np; ++i) {
       const int dof = c.passive_v[i];
@@ -151,7 +151,7 @@ struct PassiveZeroTorque {
 
 namespace detail {
 /// Rows `mask` (bits of [ω_x ω_y ω_z p_x p_y p_z]) of J v̇ + J̇v = a* (eq. 18's PD law), times w.
-inline int fillFrameRows(const TaskContext& c, int f, unsigned mask, const FrameReference& ref, const PdGains& g,
+SPWBC_NOINLINE inline int fillFrameRows(const TaskContext& c, int f, unsigned mask, const FrameReference& ref, const PdGains& g,
                          Scalar w, MatRef A, VecRef b, int r) {
   const Motion a = pdAcceleration(c.frame[f], c.twist[f], ref, g) - c.dJv[f];
   const CMatMap J = c.frameJ(f);
@@ -182,7 +182,7 @@ struct FrameTask {
   }();
   PdGains gains;
   Scalar weight = 1.0;
-  int fill(const TaskContext& c, MatRef A, VecRef b, int r) const {
+  SPWBC_NOINLINE int fill(const TaskContext& c, MatRef A, VecRef b, int r) const {
     return detail::fillFrameRows(c, FrameId, Mask, c.frame_ref[FrameId], gains, weight, A, b, r);
   }
 };
@@ -195,7 +195,7 @@ struct OpenContactTracking {
   static constexpr int rows = P::open_dims;
   PdGains gains{Vector3::Constant(200), Vector3::Constant(30), Vector3::Constant(400), Vector3::Constant(40)};
   Scalar weight = 1.0;
-  int fill(const TaskContext& c, MatRef A, VecRef b, int r) const {
+  SPWBC_NOINLINE int fill(const TaskContext& c, MatRef A, VecRef b, int r) const {
     const int r0 = r;
     for (int k = 0; k < c.ncontacts; ++k) {
       if (c.contact_active[k]) continue;
@@ -213,7 +213,7 @@ struct ContactWrenchTracking {
   template <class P>
   static constexpr int rows = P::closed_dims;
   Scalar weight = 1e-2;
-  int fill(const TaskContext& c, MatRef A, VecRef b, int r) const {
+  SPWBC_NOINLINE int fill(const TaskContext& c, MatRef A, VecRef b, int r) const {
     const int r0 = r;
     for (int k = 0; k < c.ncontacts; ++k) {
       if (!c.contact_active[k]) continue;
@@ -233,7 +233,7 @@ struct LoopForceMinimisation {
   template <class P>
   static constexpr int rows = P::NC;
   Scalar weight = 1e-3;
-  int fill(const TaskContext& c, MatRef A, VecRef b, int r) const {
+  SPWBC_NOINLINE int fill(const TaskContext& c, MatRef A, VecRef b, int r) const {
     for (int i = 0; i < c.nc; ++i) {
       A(r + i, c.ix_ll + i) = weight;
       b(r + i) = 0.0;
@@ -250,7 +250,7 @@ struct CenterOfMassTask {
   static constexpr int rows = 3;
   Vector3 kp = Vector3::Constant(100), kd = Vector3::Constant(20);
   Scalar weight = 1.0;
-  int fill(const TaskContext& c, MatRef A, VecRef b, int r) const {
+  SPWBC_NOINLINE int fill(const TaskContext& c, MatRef A, VecRef b, int r) const {
     const Vector3 a = kp.cwiseProduct(c.com_ref->p - *c.com) + kd.cwiseProduct(c.com_ref->twist.tail<3>() - *c.com_vel) +
                       c.com_ref->accel.tail<3>() - *c.com_dJv;
     c.selectedColumns(c.comJ(), 0, 3, weight, A, r);
@@ -268,7 +268,7 @@ constexpr bool postureBodyOk() {
   if (T::nvs[std::size_t(pb)] != 1 || T::nqs[std::size_t(pb)] != 1) return false;
   return P::is_variable(T::idx_v[std::size_t(pb)]);
 }
-inline int fillPostureRow(const TaskContext& c, int body, Scalar kp, Scalar kd, Scalar w, MatRef A, VecRef b, int r) {
+SPWBC_NOINLINE inline int fillPostureRow(const TaskContext& c, int body, Scalar kp, Scalar kd, Scalar w, MatRef A, VecRef b, int r) {
   const int pb = c.body_map[body];
   const int kv = c.idx_v[pb], kq = c.idx_q[pb];
   const Scalar a = kp * (c.q_ref[c.full_idx_q[body]] - c.q[kq]) + kd * (c.v_ref[c.full_idx_v[body]] - c.v[kv]);
@@ -292,7 +292,7 @@ struct JointPosture {
     return int(sizeof...(Bodies));
   }();
   Scalar kp = 100, kd = 20, weight = 1.0;
-  int fill(const TaskContext& c, MatRef A, VecRef b, int r) const {
+  SPWBC_NOINLINE int fill(const TaskContext& c, MatRef A, VecRef b, int r) const {
     int n = 0;
     ((n += detail::fillPostureRow(c, Bodies, kp, kd, weight, A, b, r + n)), ...);
     return n;

@@ -10,7 +10,8 @@ endif()
 add_library(spwbc_sim INTERFACE)
 target_include_directories(spwbc_sim INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(spwbc_sim INTERFACE spwbc::spwbc mujoco::mujoco)
-target_compile_definitions(spwbc_sim INTERFACE SPWBC_BIPED_MJCF="${PROJECT_SOURCE_DIR}/models/biped.xml")
+target_compile_definitions(spwbc_sim INTERFACE SPWBC_BIPED_MJCF="${PROJECT_SOURCE_DIR}/models/biped.xml"
+  SPWBC_HUMANOID_MJCF="${PROJECT_SOURCE_DIR}/models/humanoid.xml")
 
 # The example biped_sim (issue 6): standing, sway / squat tracking and the paper's ball
 # disturbances under RD-WBC, FD-WBC or DMC. Each controller type is compiled in its own

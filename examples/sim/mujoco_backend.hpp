@@ -1,8 +1,13 @@
 #pragma once
 /// @file mujoco_backend.hpp
-/// MuJoCo 2.2.2 as the robot (issue 6): a spwbc::hardware::RobotInterface on the reference biped's
-/// MJCF (models/biped.xml: motors on the 12 actuated joints only, the four ankle loops closed by
-/// <connect> equalities, 4 contact spheres per foot, the "stand" keyframe).
+/// MuJoCo 2.2.2 as the robot: a spwbc::hardware::RobotInterface on a robot's generated MJCF
+/// (tools/mjcf_writer.hpp: bodies and joints named after the spwbc Model, motors on the actuated
+/// joints only, the loops closed by stiff <connect> equalities, a "stand" keyframe).
+///
+///   MujocoBackendT<Robot>   Robot: a description with `using Tree`, `using Loops` and
+///                           `static Model<Tree> model()` (MujocoBiped, MujocoHumanoid below).
+///   MujocoBackend           = MujocoBackendT<MujocoBiped> (models/biped.xml, SPWBC_BIPED_MJCF)
+///   MujocoHumanoidBackend   = MujocoBackendT<MujocoHumanoid> (models/humanoid.xml, SPWBC_HUMANOID_MJCF)
 ///
 ///   spwbc::sim::MujocoBackend robot(SPWBC_SOURCE_DIR "/models/biped.xml");
 ///   if (!robot.ok()) { puts(robot.error().c_str()); return 1; }
@@ -18,7 +23,7 @@
 /// qfrc_actuator = τ on the joint's DoF).
 ///
 /// read() (all in spwbc conventions, docs/conventions.md):
-///   q_act, v_act   qpos / qvel of the 12 actuated joints (looked up by name), Tree::actuated_v order;
+///   q_act, v_act   qpos / qvel of the actuated joints (looked up by name), Tree::actuated_v order;
 ///   imu            the pelvis frame (origin and axes): orientation, body-frame angular velocity,
 ///                  body-frame specific force (mj_objectAcceleration of the pelvis frame after
 ///                  mj_rnePostConstraint, which includes −g: +9.81 along world z at rest), evaluated
@@ -29,8 +34,8 @@
 /// dropped from a height h) are modelled as equivalent impulses J = (1 + e) m v (e: coefficient of
 /// restitution, 0 = the ball stops on the robot, J = m v; v = sqrt(2 g h) for a dropped ball)
 /// delivered by xfrc_applied as a constant force J / duration over a short contact time, rather
-/// than by free ball bodies: tests/mujoco asserts the MJCF's body and joint counts (nbody = 22,
-/// njnt = 21, nq = 39), which extra free bodies would break. See ballImpulse() / applyImpulse().
+/// than by free ball bodies: tests/mujoco asserts the MJCF's body and joint counts (nbody = NB + 1,
+/// njnt = NB), which extra free bodies would break. See ballImpulse() / applyImpulse().
 ///
 /// Not header-only spwbc code: it needs MuJoCo and allocates (mjData, the model); it is example /
 /// test infrastructure, not part of include/.
@@ -38,7 +43,10 @@
 
 #include <spwbc/hardware/drive.hpp>
 #include <spwbc/hardware/robot_interface.hpp>
-#include <spwbc/robots/biped.hpp>
+#include <spwbc/robots/biped_hardware.hpp>
+#include <spwbc/robots/humanoid_loops.hpp>
+
+#include "mujoco_state.hpp"
 
 #include <algorithm>
 #include <array>
@@ -64,17 +72,32 @@ struct MujocoBackendOptions {
   Scalar control_dt = 0.001;  ///< control period [s], a multiple of the MJCF timestep (0.5 ms)
 };
 
-class MujocoBackend {
- public:
+/// The reference robots as backend descriptions.
+struct MujocoBiped {
   using Tree = robots::BipedTree;
+  using Loops = robots::BipedLoops;
+  static Model<Tree> model() { return robots::makeBipedModel(); }
+};
+struct MujocoHumanoid {
+  using Tree = robots::HumanoidTree;
+  using Loops = robots::HumanoidLoops;
+  static Model<Tree> model() { return robots::makeHumanoidModel(); }
+};
+
+template <class Robot>
+class MujocoBackendT {
+ public:
+  using Tree = typename Robot::Tree;
+  using Loops = typename Robot::Loops;
   static constexpr int kNumActuated = Tree::NV_ACTUATED;
   static constexpr int NQ = Tree::NQ, NV = Tree::NV, NB = Tree::NB;
   static constexpr int kMaxPushes = 8;
-  using Reading = hardware::RobotReading;
-  using Command = hardware::JointCommand;
+  using Reading = hardware::RobotReadingT<kNumActuated>;
+  using Command = hardware::JointCommandT<kNumActuated>;
+  static_assert(Tree::kinds[0] == JointKind::FreeFlyer, "the backend expects a floating base (body 0)");
 
   /// Loads the MJCF at `path`, applies the options, resets to the "stand" keyframe; check ok().
-  explicit MujocoBackend(const std::string& path, const MujocoBackendOptions& options = {})
+  explicit MujocoBackendT(const std::string& path, const MujocoBackendOptions& options = {})
       : options_(options), control_dt_(options.control_dt) {
     char err[1024] = "";
     m_ = mj_loadXML(path.c_str(), nullptr, err, sizeof(err));
@@ -83,26 +106,16 @@ class MujocoBackend {
       return;
     }
     d_ = mj_makeData(m_);
-    if (m_->nq != NQ || m_->nv != NV || m_->nu != kNumActuated) {
-      error_ = "the MJCF is not the reference biped (nq, nv, nu)";
+    if (m_->nu != kNumActuated) {
+      error_ = "the MJCF's actuators are not the robot's actuated joints (nu)";
       return;
     }
-    for (int i = 0; i < NB; ++i) {
-      const auto b = std::size_t(i);
-      body_[b] = mj_name2id(m_, mjOBJ_BODY, model_.names[b]);
-      const int j = mj_name2id(m_, mjOBJ_JOINT, model_.names[b]);
-      if (body_[b] < 0 || j < 0) {
-        error_ = std::string("no MuJoCo body/joint named ") + model_.names[b];
-        return;
-      }
-      qadr_[b] = m_->jnt_qposadr[j];
-      dadr_[b] = m_->jnt_dofadr[j];
-    }
+    if (!map_.init(m_, model_, &error_)) return;
     for (int i = 0; i < kNumActuated; ++i) {
       const auto k = std::size_t(i);
       const int b = hardware::actuated_body<Tree>[k];
-      act_qadr_[k] = qadr_[std::size_t(b)];
-      act_dadr_[k] = dadr_[std::size_t(b)];
+      act_qadr_[k] = map_.qposAdr(b);
+      act_dadr_[k] = map_.dofAdr(b);
       actuator_[k] = mj_name2id(m_, mjOBJ_ACTUATOR, model_.names[std::size_t(b)]);
       if (actuator_[k] < 0) {
         error_ = std::string("no MuJoCo actuator named ") + model_.names[std::size_t(b)];
@@ -119,12 +132,12 @@ class MujocoBackend {
     ok_ = true;
     reset();
   }
-  ~MujocoBackend() {
+  ~MujocoBackendT() {
     if (d_) mj_deleteData(d_);
     if (m_) mj_deleteModel(m_);
   }
-  MujocoBackend(const MujocoBackend&) = delete;
-  MujocoBackend& operator=(const MujocoBackend&) = delete;
+  MujocoBackendT(const MujocoBackendT&) = delete;
+  MujocoBackendT& operator=(const MujocoBackendT&) = delete;
 
   bool ok() const { return ok_; }
   const std::string& error() const { return error_; }
@@ -134,10 +147,10 @@ class MujocoBackend {
     mj_resetDataKeyframe(m_, d_, key_stand_);
     finishReset();
   }
-  /// Resets to an arbitrary state in spwbc conventions (q: 39, v: 34) at t = 0.
+  /// Resets to an arbitrary state in spwbc conventions (q: NQ, v: NV) at t = 0.
   void resetTo(const Vec<NQ>& q, const Vec<NV>& v) {
     mj_resetData(m_, d_);
-    setState(q, v);
+    map_.toMujoco(q, v, d_);
     finishReset();
   }
 
@@ -185,7 +198,7 @@ class MujocoBackend {
       if (!p.active) {
         p = Push{};
         p.active = true;
-        p.body = body_[std::size_t(body)];
+        p.body = map_.body(body);
         p.force = force_world;
         p.at_com = point_body == nullptr;
         if (point_body) p.point = *point_body;
@@ -213,37 +226,8 @@ class MujocoBackend {
     fault_joint_ = joint < 0 || joint >= kNumActuated ? 0 : joint;
   }
 
-  /// The whole true state in spwbc conventions (q: 39, v: 34), passive joints included.
-  void trueState(Vec<NQ>& q, Vec<NV>& v) const {
-    for (int i = 0; i < NB; ++i) {
-      const auto b = std::size_t(i);
-      const int iq = Tree::idx_q[b], iv = Tree::idx_v[b], a = qadr_[b], dv = dadr_[b];
-      switch (Tree::kinds[b]) {
-        case JointKind::Revolute:
-          q[iq] = d_->qpos[a];
-          v[iv] = d_->qvel[dv];
-          break;
-        case JointKind::Spherical:
-          for (int k = 0; k < 3; ++k) q[iq + k] = d_->qpos[a + 1 + k];
-          q[iq + 3] = d_->qpos[a];
-          for (int k = 0; k < 3; ++k) v[iv + k] = d_->qvel[dv + k];
-          break;
-        case JointKind::FreeFlyer: {
-          for (int k = 0; k < 3; ++k) q[iq + k] = d_->qpos[a + k];
-          for (int k = 0; k < 3; ++k) q[iq + 3 + k] = d_->qpos[a + 4 + k];
-          q[iq + 6] = d_->qpos[a + 3];
-          const Matrix3 R = Quaternion(d_->qpos[a + 3], d_->qpos[a + 4], d_->qpos[a + 5], d_->qpos[a + 6])
-                                .normalized()
-                                .toRotationMatrix();
-          const Vector3 pdot(d_->qvel[dv], d_->qvel[dv + 1], d_->qvel[dv + 2]);
-          for (int k = 0; k < 3; ++k) v[iv + k] = d_->qvel[dv + 3 + k];
-          v.template segment<3>(iv + 3) = R.transpose() * pdot;
-          break;
-        }
-        case JointKind::Fixed: break;
-      }
-    }
-  }
+  /// The whole true state in spwbc conventions (q: NQ, v: NV), passive joints included.
+  void trueState(Vec<NQ>& q, Vec<NV>& v) const { map_.fromMujoco(d_, q, v); }
 
   /// Drive torques applied at the last substep (Tree::actuated_v order).
   const Vec<kNumActuated>& lastTorque() const { return tau_; }
@@ -255,11 +239,12 @@ class MujocoBackend {
   mjModel* mjModelPtr() { return m_; }
   mjData* mjDataPtr() { return d_; }
   const mjData* mjDataPtr() const { return d_; }
-  int mjBody(int body) const { return body_[std::size_t(body)]; }
-  int qposAdr(int body) const { return qadr_[std::size_t(body)]; }
-  int dofAdr(int body) const { return dadr_[std::size_t(body)]; }
+  int mjBody(int body) const { return map_.body(body); }
+  int qposAdr(int body) const { return map_.qposAdr(body); }
+  int dofAdr(int body) const { return map_.dofAdr(body); }
   int actuatorId(int joint) const { return actuator_[std::size_t(joint)]; }
-  const robots::BipedModel& spwbcModel() const { return model_; }
+  const Model<Tree>& spwbcModel() const { return model_; }
+  const MujocoStateMap<Tree>& stateMap() const { return map_; }
   const MujocoBackendOptions& options() const { return options_; }
 
   /// Recomputes the derived quantities (mj_forward, mj_rnePostConstraint) and the reading from
@@ -273,19 +258,20 @@ class MujocoBackend {
       r.q_act[i] = d_->qpos[act_qadr_[std::size_t(i)]];
       r.v_act[i] = d_->qvel[act_dadr_[std::size_t(i)]];
     }
-    const int a = qadr_[0], dv = dadr_[0];
+    // Ground truth: the free joint's segments of the true state (spwbc conventions).
+    const int a = map_.qposAdr(0), dv = map_.dofAdr(0);
     const Quaternion quat = Quaternion(d_->qpos[a + 3], d_->qpos[a + 4], d_->qpos[a + 5], d_->qpos[a + 6]);
     const Matrix3 R = quat.normalized().toRotationMatrix();
-    r.has_ground_truth = true;
-    for (int k = 0; k < 3; ++k) r.base_pose[k] = d_->qpos[a + k];
-    r.base_pose.segment<4>(3) = quat.coeffs();  // x y z w
     const Vector3 pdot(d_->qvel[dv], d_->qvel[dv + 1], d_->qvel[dv + 2]);
     const Vector3 omega(d_->qvel[dv + 3], d_->qvel[dv + 4], d_->qvel[dv + 5]);
-    r.base_twist.head<3>() = omega;
-    r.base_twist.tail<3>() = R.transpose() * pdot;
+    r.has_ground_truth = true;
+    for (int k = 0; k < 3; ++k) r.base_pose[k] = d_->qpos[a + k];
+    r.base_pose.template segment<4>(3) = quat.coeffs();  // x y z w
+    r.base_twist.template head<3>() = omega;
+    r.base_twist.template tail<3>() = R.transpose() * pdot;
     // IMU at the pelvis frame (mjOBJ_XBODY: body frame, not the inertial frame).
     mjtNum acc[6];
-    mj_objectAcceleration(m_, d_, mjOBJ_XBODY, body_[0], acc, 1);
+    mj_objectAcceleration(m_, d_, mjOBJ_XBODY, map_.body(0), acc, 1);
     r.imu.quat = quat;
     r.imu.gyro = omega;
     r.imu.acc = Vector3(acc[3], acc[4], acc[5]);
@@ -308,35 +294,6 @@ class MujocoBackend {
     fault_ = ReadingFault::None;
     has_delivered_ = false;
     refreshReading();
-  }
-
-  void setState(const Vec<NQ>& q, const Vec<NV>& v) {
-    for (int i = 0; i < NB; ++i) {
-      const auto b = std::size_t(i);
-      const int iq = Tree::idx_q[b], iv = Tree::idx_v[b], a = qadr_[b], dv = dadr_[b];
-      switch (Tree::kinds[b]) {
-        case JointKind::Revolute:
-          d_->qpos[a] = q[iq];
-          d_->qvel[dv] = v[iv];
-          break;
-        case JointKind::Spherical:
-          d_->qpos[a] = q[iq + 3];
-          for (int k = 0; k < 3; ++k) d_->qpos[a + 1 + k] = q[iq + k];
-          for (int k = 0; k < 3; ++k) d_->qvel[dv + k] = v[iv + k];
-          break;
-        case JointKind::FreeFlyer: {
-          for (int k = 0; k < 3; ++k) d_->qpos[a + k] = q[iq + k];
-          d_->qpos[a + 3] = q[iq + 6];
-          for (int k = 0; k < 3; ++k) d_->qpos[a + 4 + k] = q[iq + 3 + k];
-          const Matrix3 R = Quaternion(q[iq + 6], q[iq + 3], q[iq + 4], q[iq + 5]).normalized().toRotationMatrix();
-          const Vector3 pdot = R * v.template segment<3>(iv + 3);
-          for (int k = 0; k < 3; ++k) d_->qvel[dv + k] = pdot[k];
-          for (int k = 0; k < 3; ++k) d_->qvel[dv + 3 + k] = v[iv + k];
-          break;
-        }
-        case JointKind::Fixed: break;
-      }
-    }
   }
 
   void applyPushes() {
@@ -362,7 +319,8 @@ class MujocoBackend {
     }
   }
 
-  const robots::BipedModel model_ = robots::makeBipedModel();
+  const Model<Tree> model_ = Robot::model();
+  MujocoStateMap<Tree> map_;
   MujocoBackendOptions options_;
   mjModel* m_ = nullptr;
   mjData* d_ = nullptr;
@@ -371,7 +329,6 @@ class MujocoBackend {
   Scalar control_dt_;
   int substeps_ = 0;
   int key_stand_ = -1;
-  std::array<int, NB> body_{}, qadr_{}, dadr_{};
   std::array<int, kNumActuated> act_qadr_{}, act_dadr_{}, actuator_{};
   Vec<kNumActuated> effort_ = Vec<kNumActuated>::Zero();
   Vec<kNumActuated> tau_ = Vec<kNumActuated>::Zero();
@@ -383,6 +340,12 @@ class MujocoBackend {
   std::array<Push, kMaxPushes> pushes_{};
 };
 
+/// The reference biped's backend (models/biped.xml).
+using MujocoBackend = MujocoBackendT<MujocoBiped>;
+/// The humanoid's backend (models/humanoid.xml).
+using MujocoHumanoidBackend = MujocoBackendT<MujocoHumanoid>;
+
 static_assert(hardware::RobotInterface<MujocoBackend>);
+static_assert(hardware::RobotInterface<MujocoHumanoidBackend>);
 
 }  // namespace spwbc::sim

@@ -25,5 +25,5 @@ if(NOT TARGET mujoco::mujoco)
   message(STATUS "MuJoCo not found: test_mujoco_backend is not built")
   return()
 endif()
-spwbc_add_gtest(test_mujoco_backend SOURCES test_mujoco_backend.cpp LABELS mujoco LIBS mujoco::mujoco)
-target_include_directories(test_mujoco_backend PRIVATE ${PROJECT_SOURCE_DIR}/examples/sim)
+# spwbc_mujoco_testing (tests/mujoco): examples/sim on the include path, the MJCF paths.
+spwbc_add_gtest(test_mujoco_backend SOURCES test_mujoco_backend.cpp LABELS mujoco LIBS spwbc_mujoco_testing)

@@ -2,6 +2,7 @@
 // flags (-fno-exceptions -fno-rtti -Wall -Wextra -Werror -Wpedantic -Wshadow, g++-12 and
 // clang++-14) see real code. Syntax-only (CTest hardware_strict_<compiler>).
 #include <spwbc/hardware/hardware.hpp>
+#include <spwbc/robots/biped_hardware.hpp>
 
 namespace {
 using namespace spwbc;

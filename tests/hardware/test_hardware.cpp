@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <spwbc/hardware/hardware.hpp>
+#include <spwbc/robots/biped_hardware.hpp>
 
 #include <cmath>
 #include <cstdio>

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <spwbc/hardware/hardware.hpp>
+#include <spwbc/robots/biped_hardware.hpp>
 
 #include <limits>
 

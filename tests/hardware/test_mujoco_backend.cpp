@@ -7,13 +7,18 @@
 //     state update → command → supervisor → write → step pipeline) stays up within torque limits;
 //   - safe mode engages in the loop on stale (frozen) and NaN readings, and the drives then apply
 //     exactly the damping torque;
-//   - pushes deliver the requested impulse.
+//   - pushes deliver the requested impulse;
+//   - the same template on the humanoid (models/humanoid.xml): loads its stand keyframe, and a
+//     joint-PD hold through hardware::updateState on its loop set stays up with the loops closed.
 #include <gtest/gtest.h>
 
 #include <mujoco_backend.hpp>
 #include <spwbc/hardware/hardware.hpp>
+#include <spwbc/robots/biped_hardware.hpp>
+#include <spwbc/robots/humanoid_loops.hpp>
 
 #include <chrono>
+#include <memory>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -428,6 +433,89 @@ TEST_F(Backend, ImpulseDeliversTheMomentum) {
   // The pushes are over: no force left in xfrc_applied.
   for (int k = 0; k < 6 * m->nbody; ++k) EXPECT_EQ(d->xfrc_applied[k], 0.0);
   EXPECT_FALSE(robot.applyImpulse(-1, J));
+}
+
+// ---------------------------------------------------------------------------------------------
+// The humanoid on the same backend template.
+
+TEST(HumanoidBackend, LoadsTheStandKeyframeAndHoldsItThroughTheStateUpdate) {
+  using robots::HumanoidBodies;
+  using robots::HumanoidTree;
+  using T = HumanoidTree;
+  constexpr int NAH = T::NV_ACTUATED;
+  MujocoHumanoidBackend robot(SPWBC_HUMANOID_MJCF);
+  ASSERT_TRUE(robot.ok()) << robot.error();
+  EXPECT_EQ(MujocoHumanoidBackend::kNumActuated, 20);
+  MujocoBackend wrong(SPWBC_HUMANOID_MJCF);  // the biped's backend refuses the humanoid's MJCF
+  EXPECT_FALSE(wrong.ok());
+  const auto model = robots::makeHumanoidModel();
+  auto data = std::make_unique<robots::HumanoidData>();
+  auto ld = std::make_unique<robots::HumanoidLoopData>();
+  const auto lm = robots::makeHumanoidLoopModel(model, *data, *ld);
+  Vec<T::NQ> stand;
+  ASSERT_TRUE(robots::humanoidStandingConfiguration(model, lm, *data, *ld, stand).ok());
+
+  // The keyframe is the stand pose, exactly (the MJCF prints shortest round-trip numbers).
+  Vec<T::NQ> q;
+  Vec<T::NV> v;
+  robot.trueState(q, v);
+  EXPECT_EQ(q, stand);
+  EXPECT_TRUE(v.isZero(0.0));
+  const auto r0 = robot.read();
+  for (int i = 0; i < NAH; ++i) EXPECT_EQ(r0.q_act[i], stand[hardware::actuated_q<T>[std::size_t(i)]]) << i;
+
+  // Joint PD to the stand pose on the 20 motors (no gravity compensation) for 1 s, the passive
+  // joints estimated each tick by the generic state update on the humanoid's loops.
+  hardware::JointCommandFor<T> cmd;
+  for (int i = 0; i < NAH; ++i) {
+    const int b = hardware::actuated_body<T>[std::size_t(i)];
+    const bool ankle = b == HumanoidBodies::motor_a[0] || b == HumanoidBodies::motor_b[0] ||
+                       b == HumanoidBodies::motor_a[1] || b == HumanoidBodies::motor_b[1];
+    const bool arm = b >= HumanoidBodies::shoulder_pitch[0];
+    cmd.q_des[i] = stand[hardware::actuated_q<T>[std::size_t(i)]];
+    cmd.kp[i] = ankle ? 300.0 : arm ? 100.0 : 2000.0;
+    cmd.kd[i] = ankle ? 3.0 : arm ? 2.0 : 40.0;
+  }
+  Vec<T::NQ> q_est = stand;
+  Vec<T::NV> v_est = Vec<T::NV>::Zero();
+  WorstError w_knee("humanoid: estimated vs true knee angle [rad]"), w_viol("humanoid: connect violation [m]");
+  int failures = 0;
+  Scalar z_min = 1e9, tilt_half = 0;
+  auto tiltOf = [](const hardware::RobotReadingT<NAH>& rd) {
+    return 2 * std::asin(std::min(1.0, Quaternion(rd.base_pose.tail<4>()).vec().head<2>().norm()));
+  };
+  for (int k = 0; k < 1000; ++k) {
+    const auto r = robot.read();
+    if (k == 500) tilt_half = tiltOf(r);
+    if (!hardware::updateState(model, *data, lm, *ld, r, q_est, v_est).ok()) ++failures;
+    robot.trueState(q, v);
+    for (int s = 0; s < 2; ++s) {
+      const int iq = T::idx_q[std::size_t(HumanoidBodies::knee[s])];
+      w_knee.add(std::abs(q_est[iq] - q[iq]));
+    }
+    const mjData* d = robot.mjDataPtr();
+    for (int e = 0; e < d->nefc; ++e)
+      if (d->efc_type[e] == mjCNSTR_EQUALITY) w_viol.add(std::abs(d->efc_pos[e]));
+    z_min = std::min(z_min, r.base_pose[2]);
+    robot.write(cmd);
+    robot.step();
+  }
+  const auto r = robot.read();
+  const Scalar tilt = tiltOf(r);
+  std::printf("[ info     ] humanoid hold 1 s: pelvis z %.4f (stand %.4f, min %.4f), tilt %.4f rad (%.4f at 0.5 s)\n",
+              r.base_pose[2], stand[2], z_min, tilt, tilt_half);
+  EXPECT_NEAR(robot.time(), 1.0, 1e-9);
+  EXPECT_EQ(failures, 0);
+  // Still standing after 1 s of a plain joint PD (no feed-forward, no balance: the PD's sag under
+  // gravity leans the robot slowly; measured 2.4 mm lower, 0.021 rad tilt). A wrong joint or
+  // actuator map collapses the robot within 0.1 s.
+  EXPECT_GT(z_min, stand[2] - 0.01);
+  EXPECT_LT(tilt, 0.1);
+  // The knee from the parallelogram's forward solve agrees with MuJoCo's passive knee to the
+  // level of MuJoCo's constraint violation divided by the 5 cm crank (violation measured 1.4e-5 m,
+  // knee error 3.5e-4 rad at kp 800).
+  EXPECT_LT(w_viol.value(), 1e-4);
+  EXPECT_LT(w_knee.value(), 3e-3);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "random_state.hpp"
+#include "spwbc/algorithms/center_of_mass.hpp"
 #include "spwbc/algorithms/jacobian.hpp"
 #include "spwbc/robots/humanoid_loops.hpp"
 
@@ -107,6 +108,15 @@ TEST_F(Humanoid, StandingConfigurationIsClosedWithLevelSoles) {
   // Exact in the serial angles (hip -a, knee 2a, ankle -a): measured 6e-17 and 6e-17.
   EXPECT_LT(wz.value(), 1e-15);
   EXPECT_LT(wr.value(), 1e-15);
+  // The centre of mass over the middle of the support polygon (the soles span x ∈ [-0.08, 0.14]
+  // from the ankles, y between the feet).
+  const Vector3 com = centerOfMass(model, data, stance);
+  const Scalar ankle_x = data.oMi[std::size_t(B::foot[0])].p.x();
+  std::printf("[ info     ] stance: CoM (%.4f, %.4f, %.4f), ankle x %.4f, pelvis z %.4f\n", com.x(), com.y(), com.z(),
+              ankle_x, stance[2]);
+  EXPECT_GT(com.x() - ankle_x, -0.03);
+  EXPECT_LT(com.x() - ankle_x, 0.09);
+  EXPECT_NEAR(com.y(), 0.0, 1e-12);  // left-right symmetric
   EXPECT_GT(stance[2], 0.8);     // bent knees: the pelvis below the straight-leg height (1.02 m)
   EXPECT_LT(stance[2], bipedGeometry().standing_height - 0.03);
   // hands: below the shoulders, in front of them (elbow flexed), outside the hips

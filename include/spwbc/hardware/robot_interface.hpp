@@ -12,6 +12,7 @@
 ///
 /// Joint order: Tree::actuated_v (ascending velocity index). For the reference biped that is
 ///   l_hip_yaw, l_hip_roll, l_hip_pitch, l_knee, l_motor_a, l_motor_b, then the same for the right.
+/// Nothing here names a robot: the robot is the template parameter (N, Tree or the loop set).
 /// Conventions (docs/conventions.md): base pose [p_world (3); quat (x, y, z, w)], base twist
 /// [ω_body; v_body] with v_body = Rᵀ ṗ, exactly the free-flyer's q / v segments.
 #include <array>
@@ -19,7 +20,6 @@
 
 #include "spwbc/config.hpp"
 #include "spwbc/model/model.hpp"
-#include "spwbc/robots/biped.hpp"
 
 namespace spwbc::hardware {
 
@@ -61,10 +61,12 @@ inline bool isValid(const JointCommandT<N>& c) {
          c.kd.allFinite() && (c.kp.array() >= 0).all() && (c.kd.array() >= 0).all();
 }
 
-/// The reference biped's reading and command (12 actuated joints).
-inline constexpr int kBipedNumActuated = robots::BipedTree::NV_ACTUATED;
-using RobotReading = RobotReadingT<kBipedNumActuated>;
-using JointCommand = JointCommandT<kBipedNumActuated>;
+/// The reading and command of a robot with spanning tree `Tree` (robots/biped_hardware.hpp names
+/// the reference biped's: RobotReading, JointCommand).
+template <class Tree>
+using RobotReadingFor = RobotReadingT<Tree::NV_ACTUATED>;
+template <class Tree>
+using JointCommandFor = JointCommandT<Tree::NV_ACTUATED>;
 
 /// A robot backend: `R::kNumActuated` joints; `read()` returns the latest reading (never blocks
 /// longer than a tick), `write(cmd)` hands one command per joint to the drives (it is applied

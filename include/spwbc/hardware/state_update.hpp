@@ -9,7 +9,8 @@
 ///      position solver (eq. 7), warm-started from the passive values already in q (the previous
 ///      tick's), then their velocities by the forward velocity solver (eq. 8).
 /// q / v are in-out: pass the previous tick's state (the first call: a closed configuration near
-/// the robot's, e.g. bipedStandingConfiguration()). On failure the passive joints keep their
+/// the robot's, e.g. bipedStandingConfiguration()). robots/biped_hardware.hpp has the
+/// reference biped's wrapper updateBipedState. On failure the passive joints keep their
 /// previous values (position and velocity), the actuated and base parts are still updated, and
 /// the status says what failed. An invalid reading (non-finite) changes nothing.
 /// The passive joints that are not in any loop (none on the reference biped) keep their values.
@@ -18,7 +19,6 @@
 
 #include "spwbc/hardware/robot_interface.hpp"
 #include "spwbc/loops/solvers.hpp"
-#include "spwbc/robots/biped_loops.hpp"
 
 namespace spwbc::hardware {
 
@@ -94,14 +94,6 @@ StateUpdateResult updateState(const Model<typename LS::Tree>& model, Data<typena
   res.velocity = solveForwardVelocity(model, data, lm, ld, q, v, opt.velocity);
   if (!res.velocity.ok()) res.status = StateUpdateStatus::VelocitySolverFailed;
   return res;
-}
-
-/// The reference biped's state update (robots/biped_loops.hpp).
-inline StateUpdateResult updateBipedState(const robots::BipedModel& model, robots::BipedData& data,
-                                          const robots::BipedLoopModel& lm, robots::BipedLoopData& ld,
-                                          const RobotReading& reading, Vec<robots::BipedTree::NQ>& q,
-                                          Vec<robots::BipedTree::NV>& v, const StateUpdateOptions& opt = {}) {
-  return updateState<robots::BipedLoops>(model, data, lm, ld, reading, q, v, opt);
 }
 
 }  // namespace spwbc::hardware

@@ -18,8 +18,7 @@
 #include <vector>
 
 #include "spwbc/robots/biped_stance.hpp"
-#include "spwbc/robots/biped_wbc.hpp"
-#include "spwbc/robots/humanoid_wbc.hpp"
+#include "sim_robots.hpp"  // the six controllers: extern templates, compiled in examples/sim/controller.cpp
 #include "spwbc/wbc/hold_references.hpp"
 
 using namespace spwbc;

@@ -9,4 +9,7 @@ cmake --build build --parallel "$(nproc)"
 # The main demo (docs/simulation.md): the biped in MuJoCo under RD-WBC, headless; sway, squat,
 # the Fig. 7 pushes and 20 Fig. 9 impacts; prints the summary, writes CSV logs to build/sim_logs.
 ./build/examples/sim/biped_sim --controller rd --out build/sim_logs
+# The second reference robot (parallelogram knees, 2RSS-1U ankles, arms) under the same controller
+# template: the same schedule.
+./build/examples/sim/biped_sim --robot humanoid --controller rd --out build/sim_logs
 ./build/benchmarks/bench_dynamics --benchmark_repetitions=3 --benchmark_report_aggregates_only=true

@@ -162,6 +162,10 @@ template <>
 struct BackendOf<sim::bipedRobot> {
   using type = sim::MujocoBackend;
 };
+template <>
+struct BackendOf<sim::humanoidRobot> {
+  using type = sim::MujocoHumanoidBackend;
+};
 
 struct LogRow {
   float t;
@@ -592,6 +596,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (opt.robot == "biped") return run<sim::bipedRobot>(opt);
+  if (opt.robot == "humanoid") return run<sim::humanoidRobot>(opt);
   std::fprintf(stderr, "unknown robot %s\n", opt.robot.c_str());
   return 2;
 }

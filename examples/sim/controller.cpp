@@ -13,6 +13,14 @@ using Robot = SPWBC_CAT(SPWBC_SIM_ROBOT, Robot);
 using D = Robot::Description;
 using Ctrl = wbc::Wbc<D, wbc::Formulation::SPWBC_SIM_FORMULATION, Robot::Stack>;
 
+}  // namespace spwbc::sim
+
+// The controller itself, explicitly instantiated here: bench_rd_vs_fd links these objects and sees
+// the types as extern templates (sim_robots.hpp), so each controller compiles once per build.
+template class spwbc::wbc::Wbc<spwbc::sim::D, spwbc::wbc::Formulation::SPWBC_SIM_FORMULATION, spwbc::sim::Robot::Stack>;
+
+namespace spwbc::sim {
+
 std::unique_ptr<SimController<D>> SPWBC_CAT(make, SPWBC_CAT(SPWBC_SIM_ROBOT, SPWBC_SIM_FORMULATION))(
     const Model<D::Tree>& model, const LoopModel<D::Loops>& loops, const wbc::RobotParameters<D>& params) {
   return std::make_unique<detail::SimControllerOf<Ctrl>>(SPWBC_SIM_NAME,

@@ -77,6 +77,20 @@ std::unique_ptr<SimController<HumanoidD>> makehumanoidFD(const Model<HumanoidD::
 std::unique_ptr<SimController<HumanoidD>> makehumanoidDMC(const Model<HumanoidD::Tree>&, const LoopModel<HumanoidD::Loops>&,
                                                           const wbc::RobotParameters<HumanoidD>&);
 
+}  // namespace spwbc::sim
+
+// Compiled once each, in controller.cpp (one translation unit per robot and formulation).
+#ifndef SPWBC_SIM_FORMULATION
+extern template class spwbc::wbc::Wbc<spwbc::sim::BipedD, spwbc::wbc::Formulation::RD, spwbc::robots::BipedStack>;
+extern template class spwbc::wbc::Wbc<spwbc::sim::BipedD, spwbc::wbc::Formulation::FD, spwbc::robots::BipedStack>;
+extern template class spwbc::wbc::Wbc<spwbc::sim::BipedD, spwbc::wbc::Formulation::DMC, spwbc::robots::BipedStack>;
+extern template class spwbc::wbc::Wbc<spwbc::sim::HumanoidD, spwbc::wbc::Formulation::RD, spwbc::robots::HumanoidStack>;
+extern template class spwbc::wbc::Wbc<spwbc::sim::HumanoidD, spwbc::wbc::Formulation::FD, spwbc::robots::HumanoidStack>;
+extern template class spwbc::wbc::Wbc<spwbc::sim::HumanoidD, spwbc::wbc::Formulation::DMC, spwbc::robots::HumanoidStack>;
+#endif
+
+namespace spwbc::sim {
+
 template <class R>
 std::unique_ptr<SimController<typename R::Description>> makeController(
     const char* f, const Model<typename R::Tree>& m, const LoopModel<typename R::Description::Loops>& l,

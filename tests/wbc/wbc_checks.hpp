@@ -45,8 +45,8 @@ WbcChecks checkSolution(const Model<typename D::Tree>& model, Data<typename D::T
     e -= Jc.transpose() * out.wrench[std::size_t(k)];
     computeBiasAccelerations(model, data, q, v);
     const Motion bias = frameBiasAcceleration(model, data, body, X, ReferenceFrame::LocalWorldAligned);
-    const int first = 6 - D::Contacts::dim[std::size_t(k)];
-    c.contact = std::max(c.contact, (Jc * out.vdot + bias).tail(6 - first).norm());
+    const Motion acc = Jc * out.vdot + bias;  // a point contact holds only its origin (rows 3..5)
+    c.contact = std::max(c.contact, D::Contacts::dim[std::size_t(k)] == 6 ? acc.norm() : acc.tail<3>().norm());
   }
   for (int k : Tree::base_v) c.base = std::max(c.base, std::abs(e[k]));
   for (int k : Tree::passive_v) c.passive = std::max(c.passive, std::abs(e[k]));

@@ -150,22 +150,7 @@ class Wbc {
   Wbc(const Model<Tree>& model, const LoopModel<Loops>& loops, const RobotParameters<D>& params)
       : Wbc(model, loops, params, neutral(model)) {}
   Wbc(const Model<Tree>& model, const LoopModel<Loops>& loops, const RobotParameters<D>& params,
-      const Vec<NQ>& q_assembly)
-      : model_(model), loops_(loops), params_(params) {
-    if constexpr (kDmc) {
-      ok_ = makeSerialModel<D>(model, loops, full_data_, full_loop_data_, q_assembly, serial_model_);
-      pmodel_ = &serial_model_;
-    } else {
-      pmodel_ = &model_;
-    }
-    for (int i = 0; i < NPA; ++i) tau_hi_(i) = pmodel_->effortLimit(PTree::actuated_v[std::size_t(i)]);
-    tau_lo_ = -tau_hi_;
-    for (int i = 0; i < NA; ++i) motor_hi_(i) = model.effortLimit(Tree::actuated_v[std::size_t(i)]);
-    for (int i = 0; i < Tree::NB; ++i) {
-      full_idx_q_[std::size_t(i)] = Tree::idx_q[std::size_t(i)];
-      full_idx_v_[std::size_t(i)] = Tree::idx_v[std::size_t(i)];
-    }
-  }
+      const Vec<NQ>& q_assembly);
   Wbc(const Wbc&) = delete;
   Wbc& operator=(const Wbc&) = delete;
 
@@ -193,60 +178,16 @@ class Wbc {
 
   /// Model quantities of one tick (dynamics, frames, loops; γ only for FD) at the problem tree's
   /// state (DMC: the serial part of (q, v)).
-  void computeKinematics(const Vec<NQ>& q, const Vec<NV>& v) {
-    if constexpr (kDmc) {
-      serialState<Loops>(q, v, qs_, vs_);
-      computeWbcKinematics<D>(*pmodel_, data, qs_, vs_, frame_body_, params_, Stack::needs_com, kin);
-    } else {
-      computeWbcKinematics<D>(*pmodel_, data, q, v, frame_body_, params_, Stack::needs_com, kin);
-      if constexpr (PLoops::NC > 0) {
-        computeLoopJacobian(*pmodel_, data, loops_, loop_data);  // data.oMi / data.J at q (crba)
-        kin.Jl = loop_data.J;
-      }
-      if constexpr (F == Formulation::FD) computeJdt();
-    }
-  }
+  void computeKinematics(const Vec<NQ>& q, const Vec<NV>& v);
   /// γ of eq. 6 (the JDT of Table V), after computeKinematics' bias accelerations.
-  void computeJdt() {
-    if constexpr (PLoops::NC > 0 && !kDmc) {
-      computeLoopBias(*pmodel_, data, loops_, loop_data);
-      kin.gamma = loop_data.gamma;
-    }
-  }
+  void computeJdt();
 
   /// One control tick: checks, model quantities, the mode's task stack, HQP, torques (eq. 16).
-  WbcStatus tick(const Vec<NQ>& q, const Vec<NV>& v, const Refs& ref, Output& out) {
-    out.mode = ref.mode;
-    out.fallback = false;
-    const WbcStatus in = checkInputs(q, v, ref);
-    if (in != WbcStatus::Ok) {
-      fallback_.apply(out, in, settings.fallback_hold_ticks);
-      return out.status;
-    }
-    if (!ok_) {
-      fallback_.apply(out, WbcStatus::MappingFailed, settings.fallback_hold_ticks);
-      return out.status;
-    }
-    computeKinematics(q, v);
-    const TaskContext c = tickContext(ref);
-    WbcStatus st = WbcStatus::InvalidMode;
-    [&]<int... M>(std::integer_sequence<int, M...>) {
-      ((ref.mode == M ? (st = solveMode(std::get<M>(problems_), c, q, out), true) : false) || ...);
-    }(std::make_integer_sequence<int, NMODES>{});
-    return st;
-  }
+  WbcStatus tick(const Vec<NQ>& q, const Vec<NV>& v, const Refs& ref, Output& out);
 
   /// Fills the HQP of ref.mode for (q, v, ref) as tick() would, without solving (benchmarks:
   /// time problem<M>().hqp.solve(true) on consecutive ticks). False on invalid input.
-  bool prepare(const Vec<NQ>& q, const Vec<NV>& v, const Refs& ref) {
-    if (checkInputs(q, v, ref) != WbcStatus::Ok || !ok_) return false;
-    computeKinematics(q, v);
-    const TaskContext c = tickContext(ref);
-    [&]<int... M>(std::integer_sequence<int, M...>) {
-      ((ref.mode == M ? (std::get<M>(problems_).fill(c, kin.H.data(), tasks_), true) : false) || ...);
-    }(std::make_integer_sequence<int, NMODES>{});
-    return true;
-  }
+  bool prepare(const Vec<NQ>& q, const Vec<NV>& v, const Refs& ref);
 
  private:
   const Model<Tree>& model_;
@@ -272,151 +213,242 @@ class Wbc {
   static constexpr std::array<int, std::size_t(NCT)> contact_nvert_ = D::Contacts::nvert;
   static constexpr std::array<int, std::size_t(NCT)> contact_dim_ = D::Contacts::dim;
 
-  WbcStatus checkInputs(const Vec<NQ>& q, const Vec<NV>& v, const Refs& ref) const {
-    bool finite = q.allFinite() && v.allFinite() && ref.q.allFinite() && ref.v.allFinite();
-    for (const auto& f : ref.frame) finite = finite && f.R.allFinite() && f.p.allFinite() && f.twist.allFinite() && f.accel.allFinite();
-    for (const auto& w : ref.wrench) finite = finite && w.allFinite();
-    finite = finite && ref.com.p.allFinite() && ref.com.twist.allFinite() && ref.com.accel.allFinite();
-    if (!finite) return WbcStatus::NonFiniteInput;
-    if (std::abs(q.template segment<4>(3).norm() - 1.0) > settings.quaternion_tolerance) return WbcStatus::InvalidInput;
-    for (const auto& f : ref.frame)
-      if (!detail::isRotation(f.R, settings.rotation_tolerance)) return WbcStatus::InvalidInput;
-    if (ref.mode < 0 || ref.mode >= NMODES) return WbcStatus::InvalidMode;
-    return WbcStatus::Ok;
-  }
+  WbcStatus checkInputs(const Vec<NQ>& q, const Vec<NV>& v, const Refs& ref) const;
 
-  TaskContext tickContext(const Refs& ref) const {
-    TaskContext c;
-    c.nv = PTree::NV;
-    c.nq = PTree::NQ;
-    c.nc = PLoops::NC;
-    c.na = PTree::NV_ACTUATED;
-    c.np = PTree::NV_PASSIVE;
-    c.ncontacts = NCT;
-    c.base_v = PTree::base_v.data();
-    c.actuated_v = PTree::actuated_v.data();
-    c.passive_v = PTree::passive_v.data();
-    c.idx_q = PTree::idx_q.data();
-    c.idx_v = PTree::idx_v.data();
-    c.body_map = body_map_.data();
-    c.contact_nvert = contact_nvert_.data();
-    c.contact_dim = contact_dim_.data();
-    c.contact_frame = contact_frame_.data();
-    c.q = kin.q.data();
-    c.v = kin.v.data();
-    c.nle = kin.nle.data();
-    c.Jl = kin.Jl.data();
-    c.gamma = kin.gamma.data();
-    c.tau_lo = tau_lo_.data();
-    c.tau_hi = tau_hi_.data();
-    c.frame = kin.frame.data();
-    c.twist = kin.twist.data();
-    c.dJv = kin.dJv.data();
-    c.J = kin.J[0].data();
-    c.W = kin.W[0].data();
-    c.w_stride = 6 * kMaxContactCoefficients;
-    c.com = &kin.com;
-    c.com_vel = &kin.com_vel;
-    c.com_dJv = &kin.com_dJv;
-    c.Jcom = kin.Jcom.data();
-    c.frame_ref = ref.frame.data();
-    c.wrench_ref = ref.wrench.data();
-    c.q_ref = ref.q.data();
-    c.v_ref = ref.v.data();
-    c.com_ref = &ref.com;
-    c.full_idx_q = full_idx_q_.data();
-    c.full_idx_v = full_idx_v_.data();
-    return c;
-  }
+  TaskContext tickContext(const Refs& ref) const;
 
   template <class Pb>
-  WbcStatus solveMode(Pb& pb, const TaskContext& c, const Vec<NQ>& q, Output& out) {
-    pb.solve(c, kin.H.data(), tasks_);
-    out.qp_status = pb.status;
-    out.qp_iterations = pb.hqp.totalIterations();
-    out.wrench = pb.wrench;
-    const bool degraded = pb.status != qp::QpStatus::Optimal && pb.hqp.failedLevel() >= 1;
-    if (pb.status != qp::QpStatus::Optimal && !degraded) {
-      fallback_.apply(out, WbcStatus::QpFailed, settings.fallback_hold_ticks);
-      return out.status;
-    }
-    if constexpr (kDmc) {
-      out.tau_serial = pb.tau;
-      if (!mapToMotors(q, pb.tau, out.tau_unclamped)) {
-        fallback_.apply(out, WbcStatus::MappingFailed, settings.fallback_hold_ticks);
-        return out.status;
-      }
-      out.vdot.setZero();
-      using ST = SerialTree<Loops>;
-      for (int i = 0; i < PTree::NB; ++i) {
-        const auto b = std::size_t(ST::serial_to_full[std::size_t(i)]);
-        for (int k = 0; k < PTree::nvs[std::size_t(i)]; ++k)
-          out.vdot(Tree::idx_v[b] + k) = pb.vdot(PTree::idx_v[std::size_t(i)] + k);
-      }
-      out.lambda_l.setZero();
-    } else {
-      out.tau_unclamped = pb.tau;
-      out.vdot = pb.vdot;
-      out.lambda_l = pb.lambda_l;
-    }
-    if (!out.tau_unclamped.allFinite()) {
-      fallback_.apply(out, WbcStatus::NonFiniteOutput, settings.fallback_hold_ticks);
-      return out.status;
-    }
-    out.limit_exceeded = (out.tau_unclamped.cwiseAbs() - motor_hi_).maxCoeff() > 1e-9;
-    out.tau = out.tau_unclamped.cwiseMax(-motor_hi_).cwiseMin(motor_hi_);
-    out.status = degraded ? WbcStatus::Degraded : WbcStatus::Ok;
-    fallback_.good(out.tau);
-    return out.status;
-  }
+  WbcStatus solveMode(Pb& pb, const TaskContext& c, const Vec<NQ>& q, Output& out);
 
   /// DMC: full motor torques from the serial solution: serial actuated joints 1:1, the motors of
   /// the loops by τ_motor = M⁻ᵀ τ_S with M at the current (closed) q.
-  bool mapToMotors(const Vec<NQ>& q, const Vec<NPA>& tau_s, Vec<NA>& tau_m) {
-    if constexpr (kDmc) {
-      using ST = SerialTree<Loops>;
-      using Map = MechanismMap<Loops>;
-      // full DoF -> position in the serial actuated order (or -1)
-      static constexpr auto serial_pos = [] {
-        std::array<int, std::size_t(NV)> r{};
-        for (auto& x : r) x = -1;
-        for (int i = 0; i < NPA; ++i) {
-          const int ks = PTree::actuated_v[std::size_t(i)];
-          const int bs = PTree::bodyOfV(ks);
-          const int b = ST::serial_to_full[std::size_t(bs)];
-          r[std::size_t(Tree::idx_v[std::size_t(b)] + ks - PTree::idx_v[std::size_t(bs)])] = i;
-        }
-        return r;
-      }();
-      static constexpr auto motor_pos = [] {
-        std::array<int, std::size_t(NV)> r{};
-        for (auto& x : r) x = -1;
-        for (int a = 0; a < Map::NAP; ++a) r[std::size_t(Map::motor_v[std::size_t(a)])] = a;
-        return r;
-      }();
-      Vec<Map::NAP> tm = Vec<Map::NAP>::Zero();
-      if constexpr (Map::NS > 0) {
-        computeJointJacobians(model_, full_data_, q);
-        computeLoopJacobian(model_, full_data_, loops_, full_loop_data_);
-        if (!map_.compute(loops_, full_loop_data_)) return false;
-        Vec<Map::NS> ts;
-        for (int s = 0; s < Map::NS; ++s) ts[s] = tau_s[serial_pos[std::size_t(Map::serial_v[std::size_t(s)])]];
-        if (!map_.motorTorques(ts, tm)) return false;
-      }
-      for (int i = 0; i < NA; ++i) {
-        const auto k = std::size_t(Tree::actuated_v[std::size_t(i)]);
-        if (serial_pos[k] >= 0) tau_m[i] = tau_s[serial_pos[k]];
-        else if (motor_pos[k] >= 0) tau_m[i] = tm[motor_pos[k]];
-        else tau_m[i] = 0;
-      }
-      return true;
-    } else {
-      (void)q;
-      (void)tau_s;
-      (void)tau_m;
-      return true;
-    }
-  }
+  bool mapToMotors(const Vec<NQ>& q, const Vec<NPA>& tau_s, Vec<NA>& tau_m);
 };
+
+// Out-of-class definitions: not implicitly inline, so `extern template class Wbc<...>` in a
+// header keeps every translation unit but one from compiling a controller (compile time).
+
+template <RobotDescription D, Formulation F, class Stack>
+Wbc<D, F, Stack>::Wbc(const Model<Tree>& model, const LoopModel<Loops>& loops, const RobotParameters<D>& params,
+                      const Vec<NQ>& q_assembly)
+    : model_(model), loops_(loops), params_(params) {
+  if constexpr (kDmc) {
+    ok_ = makeSerialModel<D>(model, loops, full_data_, full_loop_data_, q_assembly, serial_model_);
+    pmodel_ = &serial_model_;
+  } else {
+    pmodel_ = &model_;
+  }
+  for (int i = 0; i < NPA; ++i) tau_hi_(i) = pmodel_->effortLimit(PTree::actuated_v[std::size_t(i)]);
+  tau_lo_ = -tau_hi_;
+  for (int i = 0; i < NA; ++i) motor_hi_(i) = model.effortLimit(Tree::actuated_v[std::size_t(i)]);
+  for (int i = 0; i < Tree::NB; ++i) {
+    full_idx_q_[std::size_t(i)] = Tree::idx_q[std::size_t(i)];
+    full_idx_v_[std::size_t(i)] = Tree::idx_v[std::size_t(i)];
+  }
+}
+
+template <RobotDescription D, Formulation F, class Stack>
+void Wbc<D, F, Stack>::computeKinematics(const Vec<NQ>& q, const Vec<NV>& v) {
+  if constexpr (kDmc) {
+    serialState<Loops>(q, v, qs_, vs_);
+    computeWbcKinematics<D>(*pmodel_, data, qs_, vs_, frame_body_, params_, Stack::needs_com, kin);
+  } else {
+    computeWbcKinematics<D>(*pmodel_, data, q, v, frame_body_, params_, Stack::needs_com, kin);
+    if constexpr (PLoops::NC > 0) {
+      computeLoopJacobian(*pmodel_, data, loops_, loop_data);  // data.oMi / data.J at q (crba)
+      kin.Jl = loop_data.J;
+    }
+    if constexpr (F == Formulation::FD) computeJdt();
+  }
+}
+
+template <RobotDescription D, Formulation F, class Stack>
+void Wbc<D, F, Stack>::computeJdt() {
+  if constexpr (PLoops::NC > 0 && !kDmc) {
+    computeLoopBias(*pmodel_, data, loops_, loop_data);
+    kin.gamma = loop_data.gamma;
+  }
+}
+
+template <RobotDescription D, Formulation F, class Stack>
+WbcStatus Wbc<D, F, Stack>::tick(const Vec<NQ>& q, const Vec<NV>& v, const Refs& ref, Output& out) {
+  out.mode = ref.mode;
+  out.fallback = false;
+  const WbcStatus in = checkInputs(q, v, ref);
+  if (in != WbcStatus::Ok) {
+    fallback_.apply(out, in, settings.fallback_hold_ticks);
+    return out.status;
+  }
+  if (!ok_) {
+    fallback_.apply(out, WbcStatus::MappingFailed, settings.fallback_hold_ticks);
+    return out.status;
+  }
+  computeKinematics(q, v);
+  const TaskContext c = tickContext(ref);
+  WbcStatus st = WbcStatus::InvalidMode;
+  [&]<int... M>(std::integer_sequence<int, M...>) {
+    ((ref.mode == M ? (st = solveMode(std::get<M>(problems_), c, q, out), true) : false) || ...);
+  }(std::make_integer_sequence<int, NMODES>{});
+  return st;
+}
+
+template <RobotDescription D, Formulation F, class Stack>
+bool Wbc<D, F, Stack>::prepare(const Vec<NQ>& q, const Vec<NV>& v, const Refs& ref) {
+  if (checkInputs(q, v, ref) != WbcStatus::Ok || !ok_) return false;
+  computeKinematics(q, v);
+  const TaskContext c = tickContext(ref);
+  [&]<int... M>(std::integer_sequence<int, M...>) {
+    ((ref.mode == M ? (std::get<M>(problems_).fill(c, kin.H.data(), tasks_), true) : false) || ...);
+  }(std::make_integer_sequence<int, NMODES>{});
+  return true;
+}
+
+template <RobotDescription D, Formulation F, class Stack>
+WbcStatus Wbc<D, F, Stack>::checkInputs(const Vec<NQ>& q, const Vec<NV>& v, const Refs& ref) const {
+  bool finite = q.allFinite() && v.allFinite() && ref.q.allFinite() && ref.v.allFinite();
+  for (const auto& f : ref.frame) finite = finite && f.R.allFinite() && f.p.allFinite() && f.twist.allFinite() && f.accel.allFinite();
+  for (const auto& w : ref.wrench) finite = finite && w.allFinite();
+  finite = finite && ref.com.p.allFinite() && ref.com.twist.allFinite() && ref.com.accel.allFinite();
+  if (!finite) return WbcStatus::NonFiniteInput;
+  if (std::abs(q.template segment<4>(3).norm() - 1.0) > settings.quaternion_tolerance) return WbcStatus::InvalidInput;
+  for (const auto& f : ref.frame)
+    if (!detail::isRotation(f.R, settings.rotation_tolerance)) return WbcStatus::InvalidInput;
+  if (ref.mode < 0 || ref.mode >= NMODES) return WbcStatus::InvalidMode;
+  return WbcStatus::Ok;
+}
+
+template <RobotDescription D, Formulation F, class Stack>
+TaskContext Wbc<D, F, Stack>::tickContext(const Refs& ref) const {
+  TaskContext c;
+  c.nv = PTree::NV;
+  c.nq = PTree::NQ;
+  c.nc = PLoops::NC;
+  c.na = PTree::NV_ACTUATED;
+  c.np = PTree::NV_PASSIVE;
+  c.ncontacts = NCT;
+  c.base_v = PTree::base_v.data();
+  c.actuated_v = PTree::actuated_v.data();
+  c.passive_v = PTree::passive_v.data();
+  c.idx_q = PTree::idx_q.data();
+  c.idx_v = PTree::idx_v.data();
+  c.body_map = body_map_.data();
+  c.contact_nvert = contact_nvert_.data();
+  c.contact_dim = contact_dim_.data();
+  c.contact_frame = contact_frame_.data();
+  c.q = kin.q.data();
+  c.v = kin.v.data();
+  c.nle = kin.nle.data();
+  c.Jl = kin.Jl.data();
+  c.gamma = kin.gamma.data();
+  c.tau_lo = tau_lo_.data();
+  c.tau_hi = tau_hi_.data();
+  c.frame = kin.frame.data();
+  c.twist = kin.twist.data();
+  c.dJv = kin.dJv.data();
+  c.J = kin.J[0].data();
+  c.W = kin.W[0].data();
+  c.w_stride = 6 * kMaxContactCoefficients;
+  c.com = &kin.com;
+  c.com_vel = &kin.com_vel;
+  c.com_dJv = &kin.com_dJv;
+  c.Jcom = kin.Jcom.data();
+  c.frame_ref = ref.frame.data();
+  c.wrench_ref = ref.wrench.data();
+  c.q_ref = ref.q.data();
+  c.v_ref = ref.v.data();
+  c.com_ref = &ref.com;
+  c.full_idx_q = full_idx_q_.data();
+  c.full_idx_v = full_idx_v_.data();
+  return c;
+}
+
+template <RobotDescription D, Formulation F, class Stack>
+bool Wbc<D, F, Stack>::mapToMotors(const Vec<NQ>& q, const Vec<NPA>& tau_s, Vec<NA>& tau_m) {
+  if constexpr (kDmc) {
+    using ST = SerialTree<Loops>;
+    using Map = MechanismMap<Loops>;
+    // full DoF -> position in the serial actuated order (or -1)
+    static constexpr auto serial_pos = [] {
+      std::array<int, std::size_t(NV)> r{};
+      for (auto& x : r) x = -1;
+      for (int i = 0; i < NPA; ++i) {
+        const int ks = PTree::actuated_v[std::size_t(i)];
+        const int bs = PTree::bodyOfV(ks);
+        const int b = ST::serial_to_full[std::size_t(bs)];
+        r[std::size_t(Tree::idx_v[std::size_t(b)] + ks - PTree::idx_v[std::size_t(bs)])] = i;
+      }
+      return r;
+    }();
+    static constexpr auto motor_pos = [] {
+      std::array<int, std::size_t(NV)> r{};
+      for (auto& x : r) x = -1;
+      for (int a = 0; a < Map::NAP; ++a) r[std::size_t(Map::motor_v[std::size_t(a)])] = a;
+      return r;
+    }();
+    Vec<Map::NAP> tm = Vec<Map::NAP>::Zero();
+    if constexpr (Map::NS > 0) {
+      computeJointJacobians(model_, full_data_, q);
+      computeLoopJacobian(model_, full_data_, loops_, full_loop_data_);
+      if (!map_.compute(loops_, full_loop_data_)) return false;
+      Vec<Map::NS> ts;
+      for (int s = 0; s < Map::NS; ++s) ts[s] = tau_s[serial_pos[std::size_t(Map::serial_v[std::size_t(s)])]];
+      if (!map_.motorTorques(ts, tm)) return false;
+    }
+    for (int i = 0; i < NA; ++i) {
+      const auto k = std::size_t(Tree::actuated_v[std::size_t(i)]);
+      if (serial_pos[k] >= 0) tau_m[i] = tau_s[serial_pos[k]];
+      else if (motor_pos[k] >= 0) tau_m[i] = tm[motor_pos[k]];
+      else tau_m[i] = 0;
+    }
+    return true;
+  } else {
+    (void)q;
+    (void)tau_s;
+    (void)tau_m;
+    return true;
+  }
+}
+
+template <RobotDescription D, Formulation F, class Stack>
+template <class Pb>
+WbcStatus Wbc<D, F, Stack>::solveMode(Pb& pb, const TaskContext& c, const Vec<NQ>& q, Output& out) {
+  pb.solve(c, kin.H.data(), tasks_);
+  out.qp_status = pb.status;
+  out.qp_iterations = pb.hqp.totalIterations();
+  out.wrench = pb.wrench;
+  const bool degraded = pb.status != qp::QpStatus::Optimal && pb.hqp.failedLevel() >= 1;
+  if (pb.status != qp::QpStatus::Optimal && !degraded) {
+    fallback_.apply(out, WbcStatus::QpFailed, settings.fallback_hold_ticks);
+    return out.status;
+  }
+  if constexpr (kDmc) {
+    out.tau_serial = pb.tau;
+    if (!mapToMotors(q, pb.tau, out.tau_unclamped)) {
+      fallback_.apply(out, WbcStatus::MappingFailed, settings.fallback_hold_ticks);
+      return out.status;
+    }
+    out.vdot.setZero();
+    using ST = SerialTree<Loops>;
+    for (int i = 0; i < PTree::NB; ++i) {
+      const auto b = std::size_t(ST::serial_to_full[std::size_t(i)]);
+      for (int k = 0; k < PTree::nvs[std::size_t(i)]; ++k)
+        out.vdot(Tree::idx_v[b] + k) = pb.vdot(PTree::idx_v[std::size_t(i)] + k);
+    }
+    out.lambda_l.setZero();
+  } else {
+    out.tau_unclamped = pb.tau;
+    out.vdot = pb.vdot;
+    out.lambda_l = pb.lambda_l;
+  }
+  if (!out.tau_unclamped.allFinite()) {
+    fallback_.apply(out, WbcStatus::NonFiniteOutput, settings.fallback_hold_ticks);
+    return out.status;
+  }
+  out.limit_exceeded = (out.tau_unclamped.cwiseAbs() - motor_hi_).maxCoeff() > 1e-9;
+  out.tau = out.tau_unclamped.cwiseMax(-motor_hi_).cwiseMin(motor_hi_);
+  out.status = degraded ? WbcStatus::Degraded : WbcStatus::Ok;
+  fallback_.good(out.tau);
+  return out.status;
+}
 
 }  // namespace spwbc::wbc

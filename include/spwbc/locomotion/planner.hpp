@@ -1,0 +1,229 @@
+#pragma once
+/// @file planner.hpp
+/// The locomotion layer of one control tick (docs/locomotion.md, "Planner"): gait schedule
+/// (gait.hpp) -> footholds (footstep.hpp) -> contact plan and reference trajectory of the
+/// centroidal MPC (centroidal_mpc.hpp, solved every `mpc_every` ticks and at every contact change)
+/// -> swing trajectories (swing.hpp) -> the WBC references of this tick: contact phase, body
+/// reference (eq. 18), swing-foot references and contact wrenches f^mpc (eq. 19).
+///
+/// The reference trajectory of the MPC (P1) starts at the measured CoM and follows the commanded
+/// velocity (ramped at `max_accel`) and yaw rate at the commanded height with zero roll and pitch:
+///   yaw_k = yaw_0 + w t_k,  c_k = c_0 + Σ Rz(yaw) v dt,  ω_k = w e_z,  ċ_k = Rz(yaw_k) v.   (P1)
+#include "spwbc/locomotion/centroidal_mpc.hpp"
+#include "spwbc/locomotion/footstep.hpp"
+#include "spwbc/locomotion/gait.hpp"
+#include "spwbc/locomotion/swing.hpp"
+
+namespace spwbc::locomotion {
+
+/// What the user commands (Fig. 5: gait type δ and speed v_b^cmd).
+struct LocomotionCommand {
+  Vector3 velocity = Vector3::Zero();  ///< planar velocity, body-yaw axes (z ignored)
+  Scalar yaw_rate = 0.0;
+  Scalar height = 0.85;                ///< CoM height above the ground
+  bool automatic_gait = true;          ///< gait from the speed (selectGait), else `gait`
+  GaitType gait = GaitType::Stand;
+};
+
+/// What the planner needs from the state estimate each tick.
+struct LocomotionMeasurement {
+  Matrix3 R = Matrix3::Identity();       ///< body (pelvis) orientation
+  Vector3 p = Vector3::Zero();           ///< body origin, world
+  Vector3 omega = Vector3::Zero();       ///< body angular velocity, world axes
+  Vector3 pdot = Vector3::Zero();        ///< body origin velocity, world
+  Vector3 sole[2] = {Vector3::Zero(), Vector3::Zero()};  ///< sole centres, world
+  Scalar sole_yaw[2] = {0.0, 0.0};
+  bool contact[2] = {true, true};        ///< measured contact flags
+  bool contact_valid = false;            ///< use `contact` for the touchdown check
+};
+
+struct PlannerSettings {
+  int mpc_every = 10;        ///< ticks between MPC solves (10 at 1 kHz: 100 Hz)
+  Scalar max_accel = 0.8;    ///< ramp of the commanded velocity [m/s^2]
+  Scalar max_yaw_accel = 2.0;
+  Scalar freeze_phase = 0.85;  ///< the swing target is no longer moved after this swing phase
+};
+
+/// Status of one planner tick.
+struct PlannerStatus {
+  MpcStatus mpc = MpcStatus::NotSolved;  ///< status of the last MPC solve
+  bool solved_this_tick = false;
+  bool input_valid = true;               ///< false: non-finite measurement (held the last one)
+};
+
+template <int N>
+class LocomotionPlanner {
+ public:
+  GaitSchedule schedule;
+  FootstepSettings footstep;
+  SwingSettings swing_settings;
+  PlannerSettings settings;
+  CentroidalMpc<N> mpc;  ///< set mpc.model (e.g. srbModelFromTree) and mpc.settings first
+
+  LocomotionPlanner() = default;
+  LocomotionPlanner(const LocomotionPlanner&) = delete;
+  LocomotionPlanner& operator=(const LocomotionPlanner&) = delete;
+
+  /// Standing start at the measured state.
+  void reset(const LocomotionMeasurement& m) {
+    schedule.reset(GaitType::Stand);
+    meas_ = m;
+    v_f_.setZero();
+    w_f_ = 0.0;
+    tick_ = 0;
+    tau_ = 0.0;
+    for (int s = 0; s < 2; ++s) {
+      swing_[std::size_t(s)].p0 = swing_[std::size_t(s)].p1 = m.sole[s];
+      swing_[std::size_t(s)].yaw0 = swing_[std::size_t(s)].yaw1 = m.sole_yaw[s];
+      was_contact_[std::size_t(s)] = true;
+    }
+    mpc.reset();
+    status_ = PlannerStatus{};
+  }
+
+  /// One control tick of dt seconds: fills `out` (phase, body, swing feet, wrenches).
+  template <class References>
+  PlannerStatus update(Scalar dt, const LocomotionCommand& cmd, const LocomotionMeasurement& m, References& out) {
+    status_.solved_this_tick = false;
+    status_.input_valid = measurementFinite(m);
+    if (status_.input_valid) meas_ = m;
+    const Scalar h = dt > 0.0 && std::isfinite(dt) ? dt : 0.0;
+    // command ramp
+    Vector3 vc = cmd.velocity.allFinite() ? Vector3(cmd.velocity.x(), cmd.velocity.y(), 0.0) : Vector3::Zero();
+    const Vector3 dv = vc - v_f_;
+    const Scalar dvn = dv.norm(), dvmax = settings.max_accel * h;
+    v_f_ += dvn > dvmax ? Vector3(dv * (dvmax / dvn)) : dv;
+    const Scalar wc = std::isfinite(cmd.yaw_rate) ? cmd.yaw_rate : 0.0;
+    const Scalar dw = wc - w_f_, dwmax = settings.max_yaw_accel * h;
+    w_f_ += dw > dwmax ? dwmax : (dw < -dwmax ? -dwmax : dw);
+    height_ = std::isfinite(cmd.height) && cmd.height > 0.0 ? cmd.height : height_;
+    // gait schedule (L1-L4); the automatic gait follows the commanded (not the ramped) speed
+    const GaitType req = cmd.automatic_gait ? selectGait(vc.norm(), wc, schedule.requested(), schedule.settings) : cmd.gait;
+    schedule.update(h, req, meas_.contact_valid ? meas_.contact : nullptr);
+    bool event = false;
+    for (int s = 0; s < 2; ++s) {
+      const auto ss = std::size_t(s);
+      const bool c = schedule.inContact(s);
+      if (was_contact_[ss] && !c) {  // lift-off: the swing starts at the last stance pose
+        swing_[ss].p0 = meas_.sole[s];
+        swing_[ss].yaw0 = meas_.sole_yaw[s];
+      }
+      event = event || c != was_contact_[ss];
+      was_contact_[ss] = c;
+    }
+    // footholds of the swing feet (F1-F3), frozen late in the swing
+    const FootstepInput fin = footstepInput();
+    for (int s = 0; s < 2; ++s) {
+      const auto ss = std::size_t(s);
+      if (schedule.inContact(s)) continue;
+      swing_[ss].duration = schedule.foot(s).duration;
+      swing_[ss].settings = swing_settings;
+      if (schedule.swingPhase(s) < settings.freeze_phase) {
+        const Foothold f = planFoothold(s, fin, schedule.timeLeft(s), schedule.timing().stance, footstep);
+        swing_[ss].p1 = f.p;
+        swing_[ss].yaw1 = f.yaw;
+      }
+    }
+    // MPC every mpc_every ticks and at contact changes
+    tau_ += h;
+    if (tick_ % (settings.mpc_every > 0 ? settings.mpc_every : 1) == 0 || event || mpc.status() == MpcStatus::NotSolved) {
+      buildMpcInput(fin);
+      status_.mpc = mpc.solve(input_);
+      status_.solved_this_tick = true;
+      tau_ = 0.0;
+    }
+    ++tick_;
+    // references of this tick
+    out.phase = schedule.phase();
+    out.body = mpc.bodyReference(tau_);
+    for (int s = 0; s < 2; ++s) {
+      const auto ss = std::size_t(s);
+      if (schedule.inContact(s)) {
+        out.wrench[ss] = mpc.wrenchAt(tau_, s);
+        out.foot[ss] = wbc::FrameReference{};
+        out.foot[ss].R = rotZ(meas_.sole_yaw[s]);
+        out.foot[ss].p = meas_.sole[s];
+      } else {
+        out.wrench[ss] = Force::Zero();  // M8: no wrench in swing, whatever the MPC step says
+        out.foot[ss] = swing_[ss].reference(schedule.foot(s).elapsed);
+      }
+    }
+    return status_;
+  }
+
+  const PlannerStatus& status() const { return status_; }
+  const MpcInput<N>& mpcInput() const { return input_; }
+  const SwingTrajectory& swing(int side) const { return swing_[std::size_t(side != 0)]; }
+  /// Ramped velocity command (body-yaw axes) and yaw rate the reference follows.
+  const Vector3& filteredVelocity() const { return v_f_; }
+
+ private:
+  static bool measurementFinite(const LocomotionMeasurement& m) {
+    return m.R.allFinite() && m.p.allFinite() && m.omega.allFinite() && m.pdot.allFinite() && m.sole[0].allFinite() &&
+           m.sole[1].allFinite() && std::isfinite(m.sole_yaw[0]) && std::isfinite(m.sole_yaw[1]);
+  }
+  Vector3 com() const { return meas_.p + meas_.R * mpc.model.com_in_body; }
+  Vector3 comVelocity() const { return meas_.pdot + meas_.omega.cross(meas_.R * mpc.model.com_in_body); }
+  Scalar yaw() const { return std::atan2(meas_.R(1, 0), meas_.R(0, 0)); }
+  FootstepInput footstepInput() const {
+    FootstepInput f;
+    f.com = com();
+    f.com_vel = comVelocity();
+    f.yaw = yaw();
+    f.height = height_;
+    f.v_cmd = v_f_;
+    f.yaw_rate_cmd = w_f_;
+    return f;
+  }
+  // contact plan (L4 + F1-F3) and reference (P1) of the MPC
+  void buildMpcInput(const FootstepInput& fin) {
+    const Scalar dt = mpc.settings.dt;
+    const Scalar yaw0 = fin.yaw;
+    input_.x0 = mpcState(meas_.R, fin.com, meas_.omega, fin.com_vel, yaw0);
+    const Scalar stance = schedule.timing().stance;
+    Vector3 c = fin.com;
+    for (int k = 0; k < N; ++k) {
+      const auto kk = std::size_t(k);
+      const Scalar tk = dt * k;
+      for (int s = 0; s < 2; ++s) {
+        const auto ss = std::size_t(s);
+        const bool con = schedule.predictContact(s, tk);
+        input_.contact[kk][ss] = con;
+        const Scalar td = schedule.predictTouchdownTime(s, tk);
+        if (con && schedule.inContact(s) && td <= 0.0) {
+          input_.foot[kk][ss] = meas_.sole[s];
+          input_.foot_yaw[kk][ss] = meas_.sole_yaw[s];
+        } else if (con && !schedule.inContact(s) && td <= schedule.timeLeft(s) + 1e-9) {
+          input_.foot[kk][ss] = swing_[ss].p1;  // the current swing's target
+          input_.foot_yaw[kk][ss] = swing_[ss].yaw1;
+        } else {
+          const Foothold f = planFoothold(s, fin, td, stance, footstep);
+          input_.foot[kk][ss] = f.p;
+          input_.foot_yaw[kk][ss] = f.yaw;
+        }
+      }
+      // P1 reference of x_{k+1}
+      const Scalar t1 = dt * (k + 1);
+      const Scalar yaw_mid = yaw0 + fin.yaw_rate_cmd * (t1 - 0.5 * dt), yaw1 = yaw0 + fin.yaw_rate_cmd * t1;
+      c += rotZ(yaw_mid) * fin.v_cmd * dt;
+      MpcState& xr = input_.x_ref[kk];
+      xr.setZero();
+      xr(2) = yaw1;
+      xr.template segment<3>(3) << c.x(), c.y(), footstep.ground_height + height_;
+      xr(8) = fin.yaw_rate_cmd;
+      xr.template segment<3>(9) = rotZ(yaw1) * fin.v_cmd;
+      xr(11) = 0.0;
+    }
+  }
+
+  LocomotionMeasurement meas_;
+  MpcInput<N> input_;
+  std::array<SwingTrajectory, 2> swing_{};
+  std::array<bool, 2> was_contact_{{true, true}};
+  Vector3 v_f_ = Vector3::Zero();
+  Scalar w_f_ = 0.0, height_ = 0.85, tau_ = 0.0;
+  long tick_ = 0;
+  PlannerStatus status_;
+};
+
+}  // namespace spwbc::locomotion

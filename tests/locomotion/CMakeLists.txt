@@ -1,6 +1,6 @@
-# Locomotion layer: gait schedule, swing trajectories, footholds, centroidal MPC, planner.
-# One binary (the MPC and the biped model are the expensive instantiations), registered per label.
-add_executable(test_locomotion test_mpc.cpp)
+# Locomotion layer: gait schedule, swing trajectories, footholds, SRB model, centroidal MPC,
+# planner. One binary, registered per label (unit, nomalloc).
+add_executable(test_locomotion test_gait_swing_footstep.cpp test_mpc.cpp test_srb_full_model.cpp test_planner.cpp)
 target_link_libraries(test_locomotion PRIVATE spwbc_test_common)
 add_test(NAME test_locomotion COMMAND test_locomotion --gtest_filter=-NoMalloc.*)
 set_tests_properties(test_locomotion PROPERTIES LABELS unit TIMEOUT 600)

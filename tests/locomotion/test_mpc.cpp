@@ -163,12 +163,14 @@ TEST(CentroidalMpc, PredictionMatchesForwardIntegration) {
               err_lin, kN * dt, err_c, err_R, err_w, err_v);
   // (a) roundoff only: measured ~1e-14, bound 1e-10.
   EXPECT_LT(err_lin, 1e-10);
-  // (b) linearisation (roll/pitch ~0.03 rad, w ~0.27 rad/s, levers from the reference CoM):
-  // measured c 1.6e-3 m, R 8e-3 rad, w 4e-2 rad/s, v 8e-3 m/s over 0.4 s; bounds ~3x.
-  EXPECT_LT(err_c, 5e-3);
-  EXPECT_LT(err_R, 3e-2);
-  EXPECT_LT(err_w, 1.2e-1);
-  EXPECT_LT(err_v, 3e-2);
+  // (b) the translational dynamics are linear (c, v: roundoff, measured 7e-15); the rotation is
+  // linearised (roll/pitch ~0.03 rad, |w| ~0.27 rad/s, yaw-only inertia, no w x Iw, mid-step
+  // levers of the previous pass): measured R 3.3e-3 rad, w 3.5e-2 rad/s over 0.4 s; bounds ~3x.
+  // (With relinearizations = 0 the levers come from the reference: R 0.13 rad, w 0.8 rad/s.)
+  EXPECT_LT(err_c, 1e-10);
+  EXPECT_LT(err_v, 1e-10);
+  EXPECT_LT(err_R, 1e-2);
+  EXPECT_LT(err_w, 1e-1);
 }
 
 TEST(CentroidalMpc, ConstraintsHoldOnWalkingPlan) {

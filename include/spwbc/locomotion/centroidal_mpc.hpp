@@ -28,8 +28,9 @@
 ///   u = G y,   y_6 in [f_min, f_max],  y_1..5 >= 0,  y_1 - 2W y_6 <= 0, ..., y_5 - 2μ y_6 <= 0
 /// which leaves 5 rows per foot and step (at most 10 N). With Eigen's 128 kB limit on one
 /// fixed-size object, the (12 N)² Hessian caps the horizon at N = 10.
-/// The lever arms of M2 are taken about the reference CoM in a first pass and, with
-/// `relinearizations` = 1 (default), about the CoM predicted by that pass in a warm-started second.
+/// The lever arms of M2 are taken about the mid-step CoM c_k = (c(t_k) + c(t_k+1)) / 2 of the
+/// reference in a first pass and, with `relinearizations` = 1 (default), of the trajectory
+/// predicted by that pass in a warm-started second.
 ///
 /// Fallback (M9): when the input is not finite or the QP does not return Optimal, the outputs are
 /// the quasi-static reference: the state x0 propagated at constant velocity with zero
@@ -137,8 +138,12 @@ class CentroidalMpc {
     x0_ = in.x0;
     x0_(2) = in.x_ref[0](2) + wrapAngle(in.x0(2) - in.x_ref[0](2));
     last_x0_ = x0_;
-    lever_[0] = x0_.template segment<3>(3);
-    for (int k = 1; k < N; ++k) lever_[std::size_t(k)] = in.x_ref[std::size_t(k - 1)].template segment<3>(3);
+    // lever arms of M2 about the CoM at mid-step (the CoM moves ~2 cm in a step at 0.5 m/s)
+    lever_[0] = 0.5 * (x0_.template segment<3>(3) + in.x_ref[0].template segment<3>(3));
+    for (int k = 1; k < N; ++k) {
+      lever_[std::size_t(k)] =
+          0.5 * (in.x_ref[std::size_t(k - 1)].template segment<3>(3) + in.x_ref[std::size_t(k)].template segment<3>(3));
+    }
     const int passes = 1 + (settings.relinearizations > 0 ? settings.relinearizations : 0);
     for (int pass = 0; pass < passes; ++pass) {
       buildDynamics(in);
@@ -156,7 +161,9 @@ class CentroidalMpc {
       extractSolution();
       if (pass + 1 == passes) break;
       // next pass: lever arms of M2 about the predicted CoM instead of the reference CoM
-      for (int k = 1; k < N; ++k) lever_[std::size_t(k)] = X_[std::size_t(k)].template segment<3>(3);
+      for (int k = 0; k < N; ++k) {
+        lever_[std::size_t(k)] = 0.5 * (X_[std::size_t(k)].template segment<3>(3) + X_[std::size_t(k + 1)].template segment<3>(3));
+      }
     }
     status_ = MpcStatus::Optimal;
     return status_;

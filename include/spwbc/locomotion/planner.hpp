@@ -42,6 +42,7 @@ struct PlannerSettings {
   Scalar max_accel = 0.8;    ///< ramp of the commanded velocity [m/s^2]
   Scalar max_yaw_accel = 2.0;
   Scalar freeze_phase = 0.85;  ///< the swing target is no longer moved after this swing phase
+  Scalar stand_max_speed = 0.1;  ///< automatic gait: Stand only once the CoM is slower [m/s]
 };
 
 /// Status of one planner tick.
@@ -97,8 +98,13 @@ class LocomotionPlanner {
     const Scalar dw = wc - w_f_, dwmax = settings.max_yaw_accel * h;
     w_f_ += dw > dwmax ? dwmax : (dw < -dwmax ? -dwmax : dw);
     height_ = std::isfinite(cmd.height) && cmd.height > 0.0 ? cmd.height : height_;
-    // gait schedule (L1-L4); the automatic gait follows the commanded (not the ramped) speed
-    const GaitType req = cmd.automatic_gait ? selectGait(vc.norm(), wc, schedule.requested(), schedule.settings) : cmd.gait;
+    // gait schedule (L1-L4); the automatic gait follows the ramped command, and Stand waits until
+    // the CoM has slowed down (stopping from a run takes steps)
+    GaitType req = cmd.automatic_gait ? selectGait(v_f_.norm(), w_f_, schedule.requested(), schedule.settings) : cmd.gait;
+    const Vector3 cv = comVelocity();
+    if (req == GaitType::Stand && cmd.automatic_gait && cv.template head<2>().norm() > settings.stand_max_speed) {
+      req = GaitType::Walk;
+    }
     schedule.update(h, req, meas_.contact_valid ? meas_.contact : nullptr);
     bool event = false;
     for (int s = 0; s < 2; ++s) {

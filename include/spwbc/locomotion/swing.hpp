@@ -8,8 +8,8 @@
 /// acceleration are continuous, and velocity and acceleration vanish at lift-off and touchdown;
 /// max l = l(1/2) = 1, so h is the apex above the straight line. After T (a late touchdown, the
 /// swing extended by the gait schedule) the target is lowered at `descent_speed`, reached through
-/// a linear velocity ramp of `descent_ramp` seconds (velocity continuous):                   (S3)
-///   z(T + tau) = z1 - v_d tau^2 / (2 t_r)  (tau < t_r),   z1 - v_d (tau - t_r / 2)  (after).
+/// a quintic velocity ramp of `descent_ramp` seconds (position, velocity, acceleration continuous):
+///   dz/dt (T + tau) = -v_d b(tau / t_r)  (tau < t_r),   -v_d  (after).                     (S3)
 #include "spwbc/wbc/references.hpp"
 
 #include <cmath>
@@ -74,12 +74,16 @@ struct SwingTrajectory {
     p = p0 + d * b + Vector3(0, 0, h * l);
     v = (d * db + Vector3(0, 0, h * dl)) / T;
     a = (d * ddb + Vector3(0, 0, h * ddl)) / (T * T);
-    if (t > T) {  // S3: extended swing, lowering the target
-      const Scalar tau = t - T, vd = settings.descent_speed, tr = settings.descent_ramp > 1e-6 ? settings.descent_ramp : 1e-6;
+    if (t > T) {  // S3: extended swing, lowering the target with a quintic velocity ramp
+      const Scalar tau = t - T, vd = settings.descent_speed;
+      const Scalar tr = settings.descent_ramp > 1e-6 ? settings.descent_ramp : 1e-6;
       if (tau < tr) {
-        p.z() -= vd * tau * tau / (2.0 * tr);
-        v.z() -= vd * tau / tr;
-        a.z() -= vd / tr;
+        const Scalar r = tau / tr, r4 = r * r * r * r;
+        Scalar bb, dbb, ddbb;
+        quinticBlend(r, bb, dbb, ddbb);
+        p.z() -= vd * tr * r4 * (2.5 - 3.0 * r + r * r);  // t_r times the integral of b
+        v.z() -= vd * bb;
+        a.z() -= vd * dbb / tr;
       } else {
         p.z() -= vd * (tau - 0.5 * tr);
         v.z() -= vd;

@@ -1,0 +1,137 @@
+// The planner (planner.hpp) closing the loop on the nonlinear single rigid body (srb_sim.hpp):
+// the CoM follows the commanded speed through walk, fast walk and run; no heap in the tick.
+#include <gtest/gtest.h>
+
+#include "alloc_counter.hpp"
+#include "spwbc/locomotion/planner.hpp"
+#include "srb_sim.hpp"
+#include "test_utils.hpp"
+
+using namespace spwbc;
+using namespace spwbc::locomotion;
+
+namespace {
+constexpr int kN = 10;
+constexpr Scalar kDt = 1e-3;
+
+struct Refs {  // the WBC's inputs (wbc::WbcReferences has the same members)
+  ContactPhase phase = ContactPhase::DS;
+  wbc::FrameReference body;
+  wbc::FrameReference foot[2];
+  Force wrench[2] = {Force::Zero(), Force::Zero()};
+};
+
+/// Closed loop: planner at 1 kHz on the nonlinear SRB; stance feet stay where they landed, swing
+/// feet follow their reference exactly (an ideal WBC).
+struct Loop {
+  LocomotionPlanner<kN> planner;
+  test::SrbState x;
+  LocomotionMeasurement m;
+  Refs refs;
+  Vector3 stance[2];
+  int fallbacks = 0;
+
+  void start() {
+    planner.mpc.model.mass = 60.0;
+    planner.mpc.model.inertia = Vector3(3.0, 2.6, 0.8).asDiagonal();
+    planner.mpc.model.com_in_body = Vector3(0, 0, -0.05);
+    x = test::SrbState{};
+    x.c = Vector3(0.03, 0, 0.85);
+    stance[0] = Vector3(0.03, 0.1, 0);
+    stance[1] = Vector3(0.03, -0.1, 0);
+    measure();
+    planner.reset(m);
+  }
+  void measure() {
+    m.R = x.R;
+    m.p = x.c - x.R * planner.mpc.model.com_in_body;
+    m.omega = x.w;
+    m.pdot = x.v - x.w.cross(x.R * planner.mpc.model.com_in_body);
+    for (int s = 0; s < 2; ++s) {
+      m.sole[s] = planner.schedule.inContact(s) ? stance[s] : refs.foot[s].p;
+      m.sole_yaw[s] = std::atan2(x.R(1, 0), x.R(0, 0));
+    }
+  }
+  void tick(const LocomotionCommand& cmd) {
+    const bool was[2] = {planner.schedule.inContact(0), planner.schedule.inContact(1)};
+    const PlannerStatus st = planner.update(kDt, cmd, m, refs);
+    fallbacks += st.mpc != MpcStatus::Optimal;
+    test::SrbContacts con;
+    for (int s = 0; s < 2; ++s) {
+      const bool c = planner.schedule.inContact(s);
+      if (c && !was[s]) stance[s] = planner.swing(s).p1;  // touchdown at the swing target
+      con.active[std::size_t(s)] = c;
+      con.p[std::size_t(s)] = stance[s];
+      con.u[std::size_t(s)] = refs.wrench[s];
+    }
+    test::srbStep(planner.mpc.model, x, con, kDt);
+    measure();
+  }
+};
+Loop& loop() {
+  static Loop l;
+  return l;
+}
+}  // namespace
+
+TEST(Planner, FollowsSpeedThroughWalkFastWalkRunAndStops) {
+  Loop& l = loop();
+  l.start();
+  LocomotionCommand cmd;
+  cmd.height = 0.85;
+  struct Segment { Scalar v, t; GaitType expect; };
+  // rest -> 0.4 (walk) -> 0.9 (fast walk) -> 1.6 (run) -> 0 (stand); the ramp is 0.8 m/s^2
+  const Segment segs[] = {{0.4, 4.0, GaitType::Walk}, {0.9, 4.0, GaitType::FastWalk}, {1.6, 5.0, GaitType::Run},
+                          {0.0, 5.0, GaitType::Stand}};
+  Scalar worst_tilt = 0, worst_dz = 0;
+  for (const auto& sg : segs) {
+    cmd.velocity = Vector3(sg.v, 0, 0);
+    const int n = int(sg.t / kDt);
+    Scalar vsum = 0;
+    int vn = 0;
+    for (int i = 0; i < n; ++i) {
+      l.tick(cmd);
+      const Vector3 th = eulerZYXFromRotation(l.x.R);
+      worst_tilt = std::max(worst_tilt, std::max(std::abs(th.x()), std::abs(th.y())));
+      worst_dz = std::max(worst_dz, std::abs(l.x.c.z() - 0.85));
+      if (i >= n / 2) {
+        vsum += l.x.v.x();
+        ++vn;
+      }
+    }
+    const Scalar vmean = vsum / vn;
+    std::printf("[ measured ] command %.1f m/s (%s): mean v_x over the last half %.3f m/s, v_y at end %.3f\n", sg.v,
+                to_string(l.planner.schedule.gait()), vmean, l.x.v.y());
+    EXPECT_EQ(l.planner.schedule.gait(), sg.expect);
+    EXPECT_NEAR(vmean, sg.v, 0.05 + 0.05 * sg.v);  // measured within ~1 %: bound 5 % + 5 cm/s
+  }
+  std::printf("[ measured ] worst roll/pitch %.3f rad, worst |z - 0.85| %.3f m, fallbacks %d\n", worst_tilt, worst_dz,
+              l.fallbacks);
+  EXPECT_EQ(l.fallbacks, 0);
+  EXPECT_LT(worst_tilt, 0.1);
+  EXPECT_LT(worst_dz, 0.05);
+  EXPECT_EQ(l.planner.schedule.phase(), ContactPhase::DS);
+}
+
+TEST(NoMalloc, PlannerTickWithMpcScheduleAndSwing) {
+  Loop& l = loop();
+  l.start();
+  LocomotionCommand cmd;
+  cmd.velocity = Vector3(0.5, 0, 0);
+  cmd.yaw_rate = 0.2;
+  for (int i = 0; i < 500; ++i) l.tick(cmd);  // warm up into walking
+  long allocations = -1;
+  int solves = 0;
+  {
+    test::NoMallocScope guard;
+    for (int i = 0; i < 1500; ++i) {
+      cmd.velocity.x() = i < 700 ? 0.5 : 1.6;
+      l.tick(cmd);
+      solves += l.planner.status().solved_this_tick;
+    }
+    allocations = guard.allocations();
+  }
+  EXPECT_EQ(allocations, 0);
+  EXPECT_GT(solves, 100);
+  EXPECT_TRUE(l.refs.body.p.allFinite());
+}

@@ -231,10 +231,12 @@ TEST(Swing, ContinuityByFiniteDifferences) {
     const auto ref = sw.reference(t);
     ej.add((ref.p - p).norm() + (ref.twist.tail<3>() - v).norm());
   }
-  // central FD with h = 1e-6: truncation ~h^2 |p'''| ~1e-9, roundoff ~1e-16/h ~1e-10;
-  // (S3 is C2 as well); measured v 2e-9, a 7e-7; bounds 10x.
-  EXPECT_LT(ev.value(), 2e-8);
-  EXPECT_LT(ea.value(), 1e-5);
+  // central FD with h = 1e-6: truncation ~h^2 |p'''| ~1e-9 and roundoff ~1e-16/h for v
+  // (measured 5e-10); for a the jerk jumps at s = 0, 1 and at the S3 ramp ends give O(h |Δjerk|)
+  // (measured 4e-4), while a jump of the acceleration itself would show as ~|Δa|/2 (5 m/s² for a
+  // linear S3 ramp). Bounds 10x.
+  EXPECT_LT(ev.value(), 5e-9);
+  EXPECT_LT(ea.value(), 4e-3);
   EXPECT_LT(ej.value(), 1e-15);
   // S3: velocity continuous at the end of the swing, then descending at v_d
   Vector3 p, v, a;

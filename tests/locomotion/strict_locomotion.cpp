@@ -1,0 +1,21 @@
+// Instantiates the locomotion templates under the strict flags of tests/headers
+// (-fno-exceptions -fno-rtti -Wall -Wextra -Werror -Wpedantic -Wshadow).
+#include "spwbc/locomotion/planner.hpp"
+
+namespace {
+struct Refs {
+  spwbc::wbc::ContactPhase phase = spwbc::wbc::ContactPhase::DS;
+  spwbc::wbc::FrameReference body;
+  spwbc::wbc::FrameReference foot[2];
+  spwbc::Force wrench[2] = {spwbc::Force::Zero(), spwbc::Force::Zero()};
+};
+}  // namespace
+
+int spwbc_strict_locomotion_marker() {
+  static spwbc::locomotion::LocomotionPlanner<10> planner;
+  static Refs refs;
+  const spwbc::locomotion::LocomotionMeasurement m;
+  planner.reset(m);
+  const auto st = planner.update(1e-3, spwbc::locomotion::LocomotionCommand{}, m, refs);
+  return st.mpc == spwbc::locomotion::MpcStatus::Optimal ? 1 : 0;
+}

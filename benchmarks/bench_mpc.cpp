@@ -23,68 +23,27 @@ namespace {
 using namespace spwbc;
 using namespace spwbc::locomotion;
 
-struct Refs {
-  ContactPhase phase = ContactPhase::DS;
-  wbc::FrameReference body;
-  wbc::FrameReference foot[2];
-  Force wrench[2] = {Force::Zero(), Force::Zero()};
-};
-
-SrbModel benchModel() {
-  SrbModel m;
-  m.mass = 60.0;
-  m.inertia = Vector3(3.0, 2.6, 0.8).asDiagonal();
-  m.com_in_body = Vector3(0, 0, -0.05);
-  return m;
-}
-
 template <int N>
 struct Recording {
   static constexpr int kMax = 1200;
   std::array<MpcInput<N>, kMax> in{};
+  SrbModel model;
   int count = 0;
 };
 
-/// Closed loop on the nonlinear SRB, recording every MPC input (5 s: 0.5 m/s walk, then 1.6 m/s).
+/// Closed loop on the nonlinear SRB, recording every MPC input (3 s walk at 0.5 m/s, then 1.6 m/s).
 template <int N>
 const Recording<N>& recording() {
   static Recording<N> rec;
   if (rec.count > 0) return rec;
-  static LocomotionPlanner<N> planner;
-  planner.mpc.model = benchModel();
-  test::SrbState x;
-  x.c = Vector3(0.03, 0, 0.85);
-  Vector3 stance[2] = {Vector3(0.03, 0.1, 0), Vector3(0.03, -0.1, 0)};
-  Refs refs;
-  LocomotionMeasurement m;
-  auto measure = [&] {
-    m.R = x.R;
-    m.p = x.c - x.R * planner.mpc.model.com_in_body;
-    m.omega = x.w;
-    m.pdot = x.v - x.w.cross(x.R * planner.mpc.model.com_in_body);
-    for (int s = 0; s < 2; ++s) {
-      m.sole[s] = planner.schedule.inContact(s) ? stance[s] : refs.foot[s].p;
-      m.sole_yaw[s] = std::atan2(x.R(1, 0), x.R(0, 0));
-    }
-  };
-  measure();
-  planner.reset(m);
+  static test::SrbClosedLoop<N> loop;
+  loop.start();
+  rec.model = loop.planner.mpc.model;
   LocomotionCommand cmd;
   for (int i = 0; i < 7000 && rec.count < Recording<N>::kMax; ++i) {
     cmd.velocity.x() = i < 3000 ? 0.5 : 1.6;
-    const bool was[2] = {planner.schedule.inContact(0), planner.schedule.inContact(1)};
-    const PlannerStatus st = planner.update(1e-3, cmd, m, refs);
-    if (st.solved_this_tick) rec.in[std::size_t(rec.count++)] = planner.mpcInput();
-    test::SrbContacts con;
-    for (int s = 0; s < 2; ++s) {
-      const bool c = planner.schedule.inContact(s);
-      if (c && !was[s]) stance[s] = planner.swing(s).p1;
-      con.active[std::size_t(s)] = c;
-      con.p[std::size_t(s)] = stance[s];
-      con.u[std::size_t(s)] = refs.wrench[s];
-    }
-    test::srbStep(planner.mpc.model, x, con, 1e-3);
-    measure();
+    loop.tick(cmd);
+    if (loop.last.solved_this_tick) rec.in[std::size_t(rec.count++)] = loop.planner.mpcInput();
   }
   return rec;
 }
@@ -93,7 +52,7 @@ template <int N>
 void BM_MpcSolve(benchmark::State& state) {
   const Recording<N>& rec = recording<N>();
   static CentroidalMpc<N> mpc;
-  mpc.model = benchModel();
+  mpc.model = rec.model;
   std::vector<double> us;
   us.reserve(100000);
   int i = 0, nv_max = 0, ni_max = 0, failures = 0;

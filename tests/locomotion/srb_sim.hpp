@@ -2,7 +2,7 @@
 // Test-side reference: the nonlinear single-rigid-body dynamics (Newton-Euler with the full
 // rotation, the world inertia R I Rᵀ and the gyroscopic term), integrated with RK4. Written
 // independently of centroidal_mpc.hpp (which uses the linearised, yaw-only model M1-M4).
-#include "spwbc/locomotion/srb_model.hpp"
+#include "spwbc/locomotion/planner.hpp"
 #include "spwbc/spatial.hpp"
 
 #include <array>
@@ -58,5 +58,65 @@ inline void srbStep(const locomotion::SrbModel& m, SrbState& x, const SrbContact
   x.w += h / 6 * (w1 + 2 * w2 + 2 * w3 + w4);
   x.v += h / 6 * (v1 + 2 * v2 + 2 * v3 + v4);
 }
+
+/// The WBC's inputs (wbc::WbcReferences has the same members).
+struct PlannerRefs {
+  wbc::ContactPhase phase = wbc::ContactPhase::DS;
+  wbc::FrameReference body;
+  wbc::FrameReference foot[2];
+  Force wrench[2] = {Force::Zero(), Force::Zero()};
+};
+
+/// Closed loop: the planner at 1 kHz on the nonlinear SRB; stance feet stay where they landed
+/// (the swing target at touchdown), swing feet follow their reference exactly (an ideal WBC).
+template <int N>
+struct SrbClosedLoop {
+  locomotion::LocomotionPlanner<N> planner;
+  SrbState x;
+  locomotion::LocomotionMeasurement m;
+  PlannerRefs refs;
+  Vector3 stance[2];
+  int fallbacks = 0;
+  locomotion::PlannerStatus last;
+
+  /// Standing start of a 60 kg SRB, CoM at 0.85 m over soles at (0.03, +-0.1, 0).
+  void start() {
+    planner.mpc.model.mass = 60.0;
+    planner.mpc.model.inertia = Vector3(3.0, 2.6, 0.8).asDiagonal();
+    planner.mpc.model.com_in_body = Vector3(0, 0, -0.05);
+    x = SrbState{};
+    x.c = Vector3(0.03, 0, 0.85);
+    stance[0] = Vector3(0.03, 0.1, 0);
+    stance[1] = Vector3(0.03, -0.1, 0);
+    fallbacks = 0;
+    measure();
+    planner.reset(m);
+  }
+  void measure() {
+    m.R = x.R;
+    m.p = x.c - x.R * planner.mpc.model.com_in_body;
+    m.omega = x.w;
+    m.pdot = x.v - x.w.cross(x.R * planner.mpc.model.com_in_body);
+    for (int s = 0; s < 2; ++s) {
+      m.sole[s] = planner.schedule.inContact(s) ? stance[s] : refs.foot[s].p;
+      m.sole_yaw[s] = std::atan2(x.R(1, 0), x.R(0, 0));
+    }
+  }
+  void tick(const locomotion::LocomotionCommand& cmd, Scalar dt = 1e-3) {
+    const bool was[2] = {planner.schedule.inContact(0), planner.schedule.inContact(1)};
+    last = planner.update(dt, cmd, m, refs);
+    fallbacks += last.mpc != locomotion::MpcStatus::Optimal;
+    SrbContacts con;
+    for (int s = 0; s < 2; ++s) {
+      const bool c = planner.schedule.inContact(s);
+      if (c && !was[s]) stance[s] = planner.swing(s).p1;
+      con.active[std::size_t(s)] = c;
+      con.p[std::size_t(s)] = stance[s];
+      con.u[std::size_t(s)] = refs.wrench[s];
+    }
+    srbStep(planner.mpc.model, x, con, dt);
+    measure();
+  }
+};
 
 }  // namespace spwbc::test

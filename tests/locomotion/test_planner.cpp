@@ -14,60 +14,7 @@ namespace {
 constexpr int kN = 10;
 constexpr Scalar kDt = 1e-3;
 
-struct Refs {  // the WBC's inputs (wbc::WbcReferences has the same members)
-  ContactPhase phase = ContactPhase::DS;
-  wbc::FrameReference body;
-  wbc::FrameReference foot[2];
-  Force wrench[2] = {Force::Zero(), Force::Zero()};
-};
-
-/// Closed loop: planner at 1 kHz on the nonlinear SRB; stance feet stay where they landed, swing
-/// feet follow their reference exactly (an ideal WBC).
-struct Loop {
-  LocomotionPlanner<kN> planner;
-  test::SrbState x;
-  LocomotionMeasurement m;
-  Refs refs;
-  Vector3 stance[2];
-  int fallbacks = 0;
-
-  void start() {
-    planner.mpc.model.mass = 60.0;
-    planner.mpc.model.inertia = Vector3(3.0, 2.6, 0.8).asDiagonal();
-    planner.mpc.model.com_in_body = Vector3(0, 0, -0.05);
-    x = test::SrbState{};
-    x.c = Vector3(0.03, 0, 0.85);
-    stance[0] = Vector3(0.03, 0.1, 0);
-    stance[1] = Vector3(0.03, -0.1, 0);
-    measure();
-    planner.reset(m);
-  }
-  void measure() {
-    m.R = x.R;
-    m.p = x.c - x.R * planner.mpc.model.com_in_body;
-    m.omega = x.w;
-    m.pdot = x.v - x.w.cross(x.R * planner.mpc.model.com_in_body);
-    for (int s = 0; s < 2; ++s) {
-      m.sole[s] = planner.schedule.inContact(s) ? stance[s] : refs.foot[s].p;
-      m.sole_yaw[s] = std::atan2(x.R(1, 0), x.R(0, 0));
-    }
-  }
-  void tick(const LocomotionCommand& cmd) {
-    const bool was[2] = {planner.schedule.inContact(0), planner.schedule.inContact(1)};
-    const PlannerStatus st = planner.update(kDt, cmd, m, refs);
-    fallbacks += st.mpc != MpcStatus::Optimal;
-    test::SrbContacts con;
-    for (int s = 0; s < 2; ++s) {
-      const bool c = planner.schedule.inContact(s);
-      if (c && !was[s]) stance[s] = planner.swing(s).p1;  // touchdown at the swing target
-      con.active[std::size_t(s)] = c;
-      con.p[std::size_t(s)] = stance[s];
-      con.u[std::size_t(s)] = refs.wrench[s];
-    }
-    test::srbStep(planner.mpc.model, x, con, kDt);
-    measure();
-  }
-};
+using Loop = test::SrbClosedLoop<kN>;
 Loop& loop() {
   static Loop l;
   return l;

@@ -34,6 +34,8 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/spwbcConfigVersion.
   VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/spwbcConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/spwbcConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/spwbc)
+install(FILES cmake/spwbcGenerateModel.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/spwbc)
+include(cmake/spwbcGenerateModel.cmake)  # spwbc_generate_model(), also for the in-tree tests
 install(FILES models/biped.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/spwbc/models OPTIONAL)
 
 # MuJoCo 2.2.2 (Debian's libmujoco-dev): the tests' independent reference and the robot of the

@@ -30,3 +30,6 @@ add_executable(spwbc_hqp_replay hqp_replay.cpp)
 target_include_directories(spwbc_hqp_replay PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/qp)
 target_link_libraries(spwbc_hqp_replay PRIVATE spwbc::spwbc)
 target_compile_options(spwbc_hqp_replay PRIVATE ${SPWBC_WARNINGS})
+
+# The model generator (MJCF/URDF -> header) and its CMake function spwbc_generate_model().
+add_subdirectory(codegen)

@@ -26,10 +26,14 @@ function(spwbc_generate_model)
     get_filename_component(stem "${model}" NAME_WE)
     set(ARG_HEADER "${stem}.hpp")
   endif()
-  # The generator: the in-tree target, else the installed executable next to this package.
-  if(TARGET spwbc_codegen)
-    set(gen $<TARGET_FILE:spwbc_codegen>)
-    set(gen_dep spwbc_codegen)
+  # The generator: the in-tree target (SPWBC_CODEGEN_TARGET, set by spwbc's own build, which may
+  # define it later in the configure step), else the installed executable next to this package.
+  if(NOT SPWBC_CODEGEN_TARGET AND TARGET spwbc_codegen)
+    set(SPWBC_CODEGEN_TARGET spwbc_codegen)
+  endif()
+  if(SPWBC_CODEGEN_TARGET)
+    set(gen $<TARGET_FILE:${SPWBC_CODEGEN_TARGET}>)
+    set(gen_dep ${SPWBC_CODEGEN_TARGET})
   else()
     find_program(SPWBC_CODEGEN_EXECUTABLE spwbc_codegen
                  HINTS "${_SPWBC_GENERATE_MODEL_DIR}/../../../bin" "${_SPWBC_GENERATE_MODEL_DIR}/../bin")

@@ -399,7 +399,7 @@ int main(int argc, char** argv) {
     } else {
       const char* tag = type == mjEQ_JOINT ? "joint" : type == mjEQ_TENDON ? "tendon" : "distance";
       const int line = std::max(src.lineOf(std::string(tag), en), src.lineOf("equality"));
-      fail(src, std::string(tag) + "> equality <" + tag, line,
+      fail(src, tag, line,
            "equality '" + en + "': only <connect> (spherical closure) and <weld> (rigid closure) are supported");
     }
   }

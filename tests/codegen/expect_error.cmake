@@ -1,0 +1,16 @@
+# cmake -DGENERATOR=... -DMODEL=... -DOUTPUT=... -DEXPECT_FILE=... -P expect_error.cmake
+# Passes iff the generator fails, writes no header, and its message matches the regex in EXPECT_FILE.
+file(REMOVE ${OUTPUT})
+file(READ ${EXPECT_FILE} expect)
+string(STRIP "${expect}" expect)
+execute_process(COMMAND ${GENERATOR} ${MODEL} ${OUTPUT} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+message(STATUS "spwbc_codegen said: ${err}")
+if(rc EQUAL 0)
+  message(FATAL_ERROR "spwbc_codegen accepted ${MODEL}")
+endif()
+if(EXISTS ${OUTPUT})
+  message(FATAL_ERROR "spwbc_codegen wrote ${OUTPUT} although it failed")
+endif()
+if(NOT err MATCHES "${expect}")
+  message(FATAL_ERROR "message does not match '${expect}'")
+endif()

@@ -1,0 +1,340 @@
+// spwbc_codegen's generated headers (built by spwbc_generate_model from the MJCF files beside this
+// test, and from models/biped.xml):
+//   - round trip: the header generated from models/biped.xml is the hand-written reference biped
+//     (same Tree and LoopSet types; H, C+g, J_l, γ and SPIK equal to ≤ 1e-12 on closed
+//     configurations);
+//   - every other test model against MuJoCo 2.2.2 loading the same file (mj_fullM, qfrc_bias,
+//     efc_J / efc_pos of the <connect>/<weld> rows) on random closed configurations (closed by our
+//     forward solver, the closure then confirmed by MuJoCo's efc_pos).
+#include <mujoco/mujoco.h>
+
+#include <random>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "ankle.hpp"
+#include "ball_weld.hpp"
+#include "fourbar.hpp"
+#include "gen_biped.hpp"
+#include "knee_leg.hpp"
+#include "spwbc/algorithms/crba.hpp"
+#include "spwbc/algorithms/rnea.hpp"
+#include "spwbc/robots/biped_loops.hpp"
+#include "random_state.hpp"
+#include "test_utils.hpp"
+
+namespace {
+
+using namespace spwbc;
+using spwbc::test::WorstError;
+using MatX = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// ------------------------------------------------------------------------------------------------
+// Round trip: models/biped.xml -> header == robots/biped.hpp + robots/biped_loops.hpp
+
+static_assert(std::is_same_v<gen_biped::Tree, robots::BipedTree>, "generated tree = hand-written tree");
+static_assert(std::is_same_v<gen_biped::Loops, robots::BipedLoops>, "generated loop set = hand-written loop set");
+
+TEST(CodegenRoundTrip, BipedModelParametersEqualReference) {
+  const auto ref = robots::makeBipedModel();
+  const auto gen = gen_biped::makeModel();
+  WorstError w("biped placements/inertias/axes gen vs ref");
+  for (int i = 0; i < robots::BipedTree::NB; ++i) {
+    const std::size_t k = std::size_t(i);
+    EXPECT_STREQ(gen.names[k], ref.names[k]);
+    w.add((gen.jointPlacement[k].R - ref.jointPlacement[k].R).cwiseAbs().maxCoeff());
+    w.add((gen.jointPlacement[k].p - ref.jointPlacement[k].p).cwiseAbs().maxCoeff());
+    if (robots::BipedTree::kinds[k] == JointKind::Revolute) w.add((gen.axis[k] - ref.axis[k]).cwiseAbs().maxCoeff());
+    w.add(std::abs(gen.inertia[k].m - ref.inertia[k].m));
+    w.add((gen.inertia[k].h - ref.inertia[k].h).cwiseAbs().maxCoeff());
+    w.add((gen.inertia[k].I - ref.inertia[k].I).cwiseAbs().maxCoeff());
+  }
+  // Measured 2e-17 (MuJoCo re-diagonalises the inertias and the MJCF prints 17 digits).
+  EXPECT_LT(w.value(), 1e-15);
+  for (int k : robots::BipedTree::actuated_v) EXPECT_EQ(gen.effortLimit[k], ref.effortLimit[k]) << k;
+  for (int b = 0; b < robots::BipedTree::NB; ++b)
+    if (robots::BipedTree::kinds[std::size_t(b)] == JointKind::Revolute) {
+      const int iq = robots::BipedTree::idx_q[std::size_t(b)];
+      EXPECT_NEAR(gen.lowerPositionLimit[iq], ref.lowerPositionLimit[iq], 1e-15) << ref.names[std::size_t(b)];
+      EXPECT_NEAR(gen.upperPositionLimit[iq], ref.upperPositionLimit[iq], 1e-15) << ref.names[std::size_t(b)];
+    }
+  // Contact polygons from the sole spheres l_foot_k / r_foot_k = bipedGeometry().foot_vertices.
+  const auto polys = gen_biped::makeContactPolygons();
+  const auto geo = robots::bipedGeometry();
+  ASSERT_EQ(gen_biped::Contacts::NP, 2);
+  for (int s = 0; s < 2; ++s) {
+    const auto& P = polys[std::size_t(s == 0 ? gen_biped::Contacts::l_foot : gen_biped::Contacts::r_foot)];
+    EXPECT_EQ(P.body, robots::BipedBodies::foot[s]);
+    ASSERT_EQ(P.n, 4);
+    for (int v = 0; v < 4; ++v) EXPECT_LT((P.vertices[std::size_t(v)] - geo.foot_vertices[v]).norm(), 1e-15);
+  }
+}
+
+TEST(CodegenRoundTrip, BipedDynamicsLoopsAndSpikEqualReference) {
+  using robots::BipedAnkleIndex;
+  const auto ref = robots::makeBipedModel();
+  const auto gen = gen_biped::makeModel();
+  const auto lref = robots::makeBipedLoopModel(ref);
+  const auto lgen = gen_biped::makeLoopModel(gen);
+  EXPECT_EQ(lgen.rank_forward, lref.rank_forward);
+  EXPECT_EQ(lgen.rank_inverse, lref.rank_inverse);
+  static robots::BipedData dr, dg;
+  robots::BipedLoopData lr, lg;
+  std::mt19937 rng(spwbc::test::kSeed);
+  std::uniform_real_distribution<Scalar> u01(0, 1);
+  WorstError wM("biped H gen vs ref"), wC("biped C+g gen vs ref"), wJ("biped J_l gen vs ref"),
+      wG("biped gamma gen vs ref"), wQ("biped SPIK q gen vs ref");
+  int closed = 0;
+  for (int n = 0; n < 200; ++n) {
+    Vec<39> q;
+    randomConfiguration(ref, rng, q);
+    // Close the loops: SPIK (reference) to random pitch/roll targets inside the limits.
+    Scalar pitch[2], roll[2];
+    for (int s = 0; s < 2; ++s) {
+      const int ip = BipedAnkleIndex::q_pitch(s), ir = BipedAnkleIndex::q_roll(s);
+      pitch[s] = 0.8 * (ref.lowerPositionLimit[ip] + (ref.upperPositionLimit[ip] - ref.lowerPositionLimit[ip]) * u01(rng));
+      roll[s] = 0.8 * (ref.lowerPositionLimit[ir] + (ref.upperPositionLimit[ir] - ref.lowerPositionLimit[ir]) * u01(rng));
+    }
+    Vec<39> q0 = robots::bipedStandingConfiguration();
+    q0.head<7>() = q.head<7>();
+    for (int b : {1, 2, 3, 4, 11, 12, 13, 14}) {  // hips and knees random, ankles solved
+      const int iq = robots::BipedTree::idx_q[std::size_t(b)];
+      q0[iq] = q[iq];
+    }
+    Vec<39> qr = q0, qg = q0;
+    const auto rr = robots::solveBipedAnkleIK(ref, dr, lref, lr, qr, pitch, roll);
+    for (int s = 0; s < 2; ++s) {
+      qg[BipedAnkleIndex::q_pitch(s)] = pitch[s];
+      qg[BipedAnkleIndex::q_roll(s)] = roll[s];
+    }
+    const auto rg = solveInversePosition(gen, dg, lgen, lg, qg);
+    ASSERT_EQ(rr.status, rg.status) << n;
+    if (!rr.ok()) continue;
+    ++closed;
+    wQ.add((qr - qg).cwiseAbs().maxCoeff());
+    const Vec<34> v = spwbc::test::randomVector<34>(rng);
+    crba(ref, dr, qr);
+    crba(gen, dg, qr);
+    wM.add((dr.M - dg.M).cwiseAbs().maxCoeff());
+    nonLinearEffects(ref, dr, qr, v);
+    nonLinearEffects(gen, dg, qr, v);
+    wC.add((dr.nle - dg.nle).cwiseAbs().maxCoeff());
+    computeJointJacobians(ref, dr, qr);
+    computeJointJacobians(gen, dg, qr);
+    computeLoopJacobian(ref, dr, lref, lr);
+    computeLoopJacobian(gen, dg, lgen, lg);
+    wJ.add((lr.J - lg.J).cwiseAbs().maxCoeff());
+    computeBiasAccelerations(ref, dr, qr, v);
+    computeBiasAccelerations(gen, dg, qr, v);
+    computeLoopBias(ref, dr, lref, lr);
+    computeLoopBias(gen, dg, lgen, lg);
+    wG.add((lr.gamma - lg.gamma).cwiseAbs().maxCoeff());
+  }
+  EXPECT_GT(closed, 150);
+  // The two models differ by MuJoCo's inertia round trip (≤ 1e-17): measured ≤ 1e-14.
+  EXPECT_LT(wM.value(), 1e-12);
+  EXPECT_LT(wC.value(), 1e-12);
+  EXPECT_LT(wJ.value(), 1e-12);
+  EXPECT_LT(wG.value(), 1e-12);
+  EXPECT_LT(wQ.value(), 1e-12);
+}
+
+// ------------------------------------------------------------------------------------------------
+// Test models against MuJoCo. q/v conversion from the generated MujocoIndex maps (fixed-base
+// models: qpos is a permutation of q, qvel of v).
+
+template <class MI, class Tree>
+void toMujoco(const Vec<Tree::NQ>& q, const Vec<Tree::NV>& v, mjData* d) {
+  static_assert(!MI::has_free_flyer, "the MuJoCo cross-checks here use fixed-base models");
+  for (int i = 0; i < Tree::NQ; ++i) d->qpos[MI::qpos[std::size_t(i)]] = q[i];
+  for (int k = 0; k < Tree::NV; ++k) d->qvel[MI::dof[std::size_t(k)]] = v[k];
+}
+
+struct Measured {
+  double M = 0, bias = 0, J = 0, phi = 0, closure = 0;
+};
+
+template <class Tree, class Loops, class MI, class Gen>
+void checkAgainstMujoco(const char* file, const Gen& gen, int samples, Scalar spread, Measured& out) {
+  constexpr int NQ = Tree::NQ, NV = Tree::NV, NC = Loops::NC;
+  const std::string path = std::string(SPWBC_SOURCE_DIR) + "/tests/codegen/" + file;
+  char err[1024] = "";
+  mjModel* m = mj_loadXML(path.c_str(), nullptr, err, sizeof(err));
+  ASSERT_NE(m, nullptr) << err;
+  m->opt.jacobian = mjJAC_DENSE;
+  m->opt.disableflags |= mjDSBL_CONTACT;
+  mjData* d = mj_makeData(m);
+  ASSERT_EQ(m->nq, NQ);
+  ASSERT_EQ(m->nv, NV);
+  const auto model = gen.makeModel();
+  const auto lm = gen.makeLoopModel(model);
+  static Data<Tree> data;
+  LoopData<Loops> ld;
+  std::mt19937 rng(spwbc::test::kSeed);
+  std::uniform_real_distribution<Scalar> u(-spread, spread);
+  WorstError wM(std::string(file) + ": H vs mj_fullM"), wB(std::string(file) + ": C+g vs qfrc_bias"),
+      wJ(std::string(file) + ": J_l vs efc_J (sign/rotation per docs)"), wP(std::string(file) + ": phi vs -efc_pos"),
+      wClose(std::string(file) + ": MuJoCo |efc_pos| at our closed q");
+  int closed = 0;
+  std::vector<double> Mmj(std::size_t(NV * NV));
+  for (int n = 0; n < samples; ++n) {
+    // A closed configuration: actuated joints moved from the assembly, passive ones solved.
+    Vec<NQ> q = gen.referenceConfiguration();
+    for (int k : Tree::actuated_v) {
+      const int iq = Tree::idx_q[std::size_t(Tree::bodyOfV(k))];
+      q[iq] = std::clamp(q[iq] + u(rng), model.lowerPositionLimit[iq], model.upperPositionLimit[iq]);
+    }
+    const bool close = n % 2 == 0;  // odd samples: loops open (J_l, φ hold everywhere for connects)
+    if (!close) {
+      Vec<NV> dq = spwbc::test::randomVector<NV>(rng, spread);
+      integrate(model, Vec<NQ>(q), dq, q);
+    } else {
+      const LoopSolverResult r = solveForwardPosition(model, data, lm, ld, q);
+      if (!r.ok()) continue;
+      ++closed;
+    }
+    const Vec<NV> v = spwbc::test::randomVector<NV>(rng);
+    toMujoco<MI, Tree>(q, v, d);
+    mj_forward(m, d);
+    mj_fullM(m, Mmj.data(), d->qM);
+    crba(model, data, q);
+    nonLinearEffects(model, data, q, v);
+    double eM = 0, eB = 0;
+    for (int i = 0; i < NV; ++i) {
+      eB = std::max(eB, std::abs(data.nle[i] - d->qfrc_bias[MI::dof[std::size_t(i)]]));
+      for (int j = 0; j < NV; ++j)
+        eM = std::max(eM, std::abs(data.M(i, j) - Mmj[std::size_t(MI::dof[std::size_t(i)] * NV + MI::dof[std::size_t(j)])]));
+    }
+    wM.add(eM);
+    wB.add(eB);
+    computeJointJacobians(model, data, q);
+    computeLoopJacobian(model, data, lm, ld);
+    // Equality rows of loop l: consecutive, [translation 3 (; rotation 3 for a weld)].
+    int rows = 0;
+    for (int l = 0; l < Loops::NL; ++l) {
+      int r0 = -1;
+      for (int r = 0; r < d->nefc; ++r)
+        if (d->efc_type[r] == mjCNSTR_EQUALITY && d->efc_id[r] == MI::equality[std::size_t(l)]) {
+          r0 = r;
+          break;
+        }
+      ASSERT_GE(r0, 0);
+      auto efcRow = [&](int r) {
+        Eigen::Matrix<double, 1, NV> row;
+        for (int k = 0; k < NV; ++k) row[k] = d->efc_J[std::size_t(r) * std::size_t(NV) + std::size_t(MI::dof[std::size_t(k)])];
+        return row;
+      };
+      const int our = Loops::row[std::size_t(l)];
+      const bool weld = Loops::kinds[std::size_t(l)] == ClosureKind::Weld;
+      const int ourTrans = our + (weld ? 3 : 0);
+      // Translation rows: MuJoCo p(body1) - p(body2), ours p_succ - p_pred: J_l = -efc_J.
+      for (int k = 0; k < 3; ++k) {
+        wJ.add((ld.J.row(ourTrans + k) + efcRow(r0 + k)).cwiseAbs().maxCoeff());
+        wP.add(std::abs(ld.phi[ourTrans + k] + d->efc_pos[r0 + k]));
+        if (close) wClose.add(std::abs(d->efc_pos[r0 + k]));
+      }
+      rows += 3;
+      if (weld && close) {
+        // Rotation rows at a closed q: MuJoCo 0.5 R_2ᵀ(ω_1 - ω_2), ours ω_succ - ω_pred (world).
+        const Matrix3 R2 = data.oMi[std::size_t(Loops::succs[std::size_t(l)])].R;
+        Eigen::Matrix<double, 3, NV> rot;
+        for (int k = 0; k < 3; ++k) rot.row(k) = efcRow(r0 + 3 + k);
+        wJ.add((ld.J.template middleRows<3>(our) + 2.0 * R2 * rot).cwiseAbs().maxCoeff());
+        for (int k = 0; k < 3; ++k) wClose.add(std::abs(d->efc_pos[r0 + 3 + k]));
+      }
+      if (weld) rows += 3;
+    }
+    EXPECT_EQ(rows, NC);
+  }
+  EXPECT_GE(closed, samples / 4) << "forward solves that closed the loops";
+  out = {wM.value(), wB.value(), wJ.value(), wP.value(), wClose.value()};
+  mj_deleteData(d);
+  mj_deleteModel(m);
+}
+
+// Adapters: the generated free functions of one namespace.
+#define SPWBC_GEN_ADAPTER(ns)                                              \
+  struct ns##_gen {                                                        \
+    static ns::Model makeModel() { return ns::makeModel(); }               \
+    static ns::LoopModel makeLoopModel(const ns::Model& m) { return ns::makeLoopModel(m); } \
+    static Vec<ns::Tree::NQ> referenceConfiguration() { return ns::referenceConfiguration(); } \
+  };
+SPWBC_GEN_ADAPTER(fourbar)
+SPWBC_GEN_ADAPTER(knee_leg)
+SPWBC_GEN_ADAPTER(ankle)
+SPWBC_GEN_ADAPTER(ball_weld)
+#undef SPWBC_GEN_ADAPTER
+
+// Tolerances: ~10x the worst error measured (Release, g++-12): H, C+g ≈ 1e-16…1e-15 (MuJoCo and
+// we sum in different orders), J_l ≈ 1e-16, closure residual in MuJoCo ≈ 1e-13 (our solver stops
+// at ‖φ‖∞ ≤ 1e-12). The weld rotation rows hold at closed configurations only (MuJoCo's
+// quaternion error Jacobian), where the residual 1e-12 bounds their error.
+void expectAgreement(const Measured& e, double jtol = 1e-13) {
+  EXPECT_LT(e.M, 1e-13);
+  EXPECT_LT(e.bias, 1e-12);
+  EXPECT_LT(e.J, jtol);
+  EXPECT_LT(e.phi, 1e-13);
+  EXPECT_LT(e.closure, 1e-11);
+}
+
+TEST(CodegenMujoco, PlanarFourBar) {
+  static_assert(fourbar::Tree::NV == 3 && fourbar::Loops::NC == 3);
+  static_assert(fourbar::Tree::mechanisms[1] == Mechanism::Parallel && fourbar::Tree::mechanisms[3] == Mechanism::Serial);
+  Measured e;
+  checkAgainstMujoco<fourbar::Tree, fourbar::Loops, fourbar::MujocoIndex>("fourbar.xml", fourbar_gen{}, 100, 0.5, e);
+  expectAgreement(e);
+  const auto model = fourbar::makeModel();
+  EXPECT_EQ(fourbar::makeLoopModel(model).rank_forward, 2);  // planar: 2 of the 3 connect rows
+  EXPECT_EQ(model.effortLimit[0], 10.0);                   // |gear 2| x max|ctrlrange -5..4|
+  const auto frames = fourbar::makeFrames();
+  EXPECT_EQ(frames[fourbar::Frames::rocker_tip].body, fourbar::Bodies::rocker);
+}
+
+TEST(CodegenMujoco, ParallelogramKneeLeg) {
+  static_assert(knee_leg::Tree::mechanisms[knee_leg::Bodies::shank] == Mechanism::Serial);
+  static_assert(knee_leg::Tree::mechanisms[knee_leg::Bodies::knee_motor] == Mechanism::Parallel);
+  Measured e;
+  checkAgainstMujoco<knee_leg::Tree, knee_leg::Loops, knee_leg::MujocoIndex>("knee_leg.xml", knee_leg_gen{}, 100, 0.5, e);
+  expectAgreement(e);
+  const auto model = knee_leg::makeModel();
+  EXPECT_EQ(model.effortLimit[knee_leg::Tree::idx_v[knee_leg::Bodies::knee_motor]], 200.0);  // forcerange caps ctrl 300
+  // The parallelogram's unit transmission, through the generic loop solver on the generated model.
+  static knee_leg::Data data;
+  knee_leg::LoopData ld;
+  const auto lm = knee_leg::makeLoopModel(model);
+  Vec<knee_leg::Tree::NQ> q = knee_leg::referenceConfiguration();
+  q[knee_leg::Tree::idx_q[knee_leg::Bodies::knee_motor]] = 1.1;
+  q[knee_leg::Tree::idx_q[knee_leg::Bodies::shank]] = 1.0;          // warm start (as from the last tick)
+  q[knee_leg::Tree::idx_q[knee_leg::Bodies::knee_coupler]] = -1.0;
+  const LoopSolverResult r = solveForwardPosition(model, data, lm, ld, q);
+  ASSERT_TRUE(r.ok()) << to_string(r.status) << " " << r.residual << " it " << r.iterations << " rank " << lm.rank_forward;
+  EXPECT_NEAR(q[knee_leg::Tree::idx_q[knee_leg::Bodies::shank]], 1.1, 1e-11);
+  const auto poly = knee_leg::makeContactPolygons()[knee_leg::Contacts::foot];
+  EXPECT_EQ(poly.body, knee_leg::Bodies::shank);
+  EXPECT_EQ(poly.n, 4);
+}
+
+TEST(CodegenMujoco, Ankle2RSS1UOtherGeometry) {
+  static_assert(ankle::Loops::NC == 6 && ankle::Loops::NV_FORWARD == 8 && ankle::Loops::NV_INVERSE == 8);
+  Measured e;
+  checkAgainstMujoco<ankle::Tree, ankle::Loops, ankle::MujocoIndex>("ankle.xml", ankle_gen{}, 100, 0.4, e);
+  expectAgreement(e);
+  const auto model = ankle::makeModel();
+  EXPECT_EQ(model.effortLimit[ankle::Tree::idx_v[ankle::Bodies::motor_b]], 45.0);  // gear 1.5 x 30
+  const auto lm = ankle::makeLoopModel(model);
+  EXPECT_EQ(lm.rank_forward, 6);
+  EXPECT_EQ(lm.rank_inverse, 6);
+}
+
+TEST(CodegenMujoco, BallJointAndHingeChainClosedByWeld) {
+  static_assert(ball_weld::Loops::NC == 6 && ball_weld::Loops::NV_FORWARD == 6);
+  Measured e;
+  checkAgainstMujoco<ball_weld::Tree, ball_weld::Loops, ball_weld::MujocoIndex>("ball_weld.xml", ball_weld_gen{}, 100, 0.3, e);
+  expectAgreement(e, 1e-11);
+  const auto model = ball_weld::makeModel();
+  EXPECT_EQ(ball_weld::makeLoopModel(model).rank_forward, 6);
+  EXPECT_NEAR(model.gravity.x(), 0.5, 0);
+}
+
+}  // namespace

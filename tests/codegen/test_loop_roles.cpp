@@ -1,0 +1,1 @@
+// sensed-passive / serial-target tests: filled in next

@@ -208,7 +208,7 @@ TEST(AnkleSolvers, FailureStatusesLeaveStateUnchanged) {
   std::printf("[ info     ] pitch 100 deg: %s after %d iterations, residual %.3e\n", to_string(r.status), r.iterations,
               r.residual);
   EXPECT_TRUE(r.status == LoopSolverStatus::Unreachable || r.status == LoopSolverStatus::MaxIterations ||
-              r.status == LoopSolverStatus::Singular);
+              r.status == LoopSolverStatus::Singular || r.status == LoopSolverStatus::TargetNotMet);
   EXPECT_EQ(q, before);
   // 2. Within reach but beyond the motor limits (bounds of eq. 7): tighten them to ±0.2 rad.
   auto tight = f.model;
@@ -222,7 +222,8 @@ TEST(AnkleSolvers, FailureStatusesLeaveStateUnchanged) {
   q[S::q_pitch] = -40 * kDeg;
   before = q;
   r = solveInversePosition(tight, f.data, f.lm, f.ld, q);
-  EXPECT_EQ(r.status, LoopSolverStatus::Unreachable) << to_string(r.status);
+  EXPECT_EQ(r.status, LoopSolverStatus::TargetNotMet) << to_string(r.status);  // reachable with pitch moved
+  EXPECT_EQ(r.moved_v, S::v_pitch);
   EXPECT_TRUE(r.bounds_active);
   EXPECT_EQ(q, before);
   // Without bounds the same target is reached.

@@ -15,6 +15,14 @@
 /// the redundant motions (a rod's spin about its own axis) at zero. Positions iterate Newton steps
 /// q ← q ⊕ δ (eq. 7) until ‖φ‖∞ ≤ tolerance, with a cap on iterations and on the step size.
 ///
+/// Per-solve roles (LoopKnowns): a forward solve may hold some passive loop DoFs at their values in
+/// q / v / a because they are measured (a series-elastic or spring joint with an encoder: a
+/// "sensed passive" joint); an inverse solve holds the serial DoFs (the targets) and, optionally,
+/// more DoFs the caller fixes. A held DoF is never moved: if the loops do not close with it held but
+/// do close once it is freed, the status is KnownJointMoved (forward) or TargetNotMet (inverse),
+/// and LoopSolverResult::moved_v / moved name the DoF that would have had to move most and by how
+/// much (found by a second, diagnostic solve with the held DoFs free, run only on failure).
+///
 /// Failure (status != Success) leaves the caller's q / v / a untouched; `data` and `ld` are
 /// workspaces and hold the last iterate either way. Nothing allocates, nothing throws.
 #include <algorithm>
@@ -31,6 +39,9 @@ enum class LoopSolverStatus : std::uint8_t {
   Unreachable,    ///< no solution within the joint bounds / the geometry (residual stalls)
   Singular,       ///< the unknown columns of J_l lost rank (e.g. a crank aligned with its rod)
   InvalidInput,   ///< non-finite numbers in the inputs or the iterate
+  KnownJointMoved,  ///< forward: the loops close only if a DoF declared known (sensed) moves
+  TargetNotMet,     ///< inverse: the loops close only if a serial target (or a held DoF) moves:
+                    ///< inconsistent targets, or the unknowns' bounds do not allow them
 };
 
 constexpr const char* to_string(LoopSolverStatus s) {
@@ -40,6 +51,8 @@ constexpr const char* to_string(LoopSolverStatus s) {
     case LoopSolverStatus::Unreachable: return "unreachable";
     case LoopSolverStatus::Singular: return "singular";
     case LoopSolverStatus::InvalidInput: return "invalid-input";
+    case LoopSolverStatus::KnownJointMoved: return "known-joint-moved";
+    case LoopSolverStatus::TargetNotMet: return "target-not-met";
   }
   return "unknown";
 }
@@ -57,7 +70,23 @@ struct LoopSolverResult {
   int iterations = 0;             ///< Newton steps (position) or active-set passes (velocity, acceleration)
   Scalar residual = 0;            ///< final ‖φ‖∞, or the velocity / acceleration residual
   bool bounds_active = false;     ///< some unknown ended at a bound
+  /// KnownJointMoved / TargetNotMet: the held DoF (v index) the loops need to move most, and by how
+  /// much (|Δ| in the solve's unit: rad or m, rad/s, rad/s²); -1 / 0 otherwise.
+  int moved_v = -1;
+  Scalar moved = 0;
   bool ok() const { return status == LoopSolverStatus::Success; }
+};
+
+/// DoFs whose values are given for one solve (velocity indices of the tree): sensed passive joints
+/// for a forward solve, extra held DoFs for an inverse solve (the serial DoFs always are).
+template <class LS>
+struct LoopKnowns {
+  std::array<bool, std::size_t(LS::NV)> v{};
+  /// Declares every DoF of body b known.
+  constexpr LoopKnowns& body(int b) {
+    for (int k = 0; k < LS::Tree::nvs[std::size_t(b)]; ++k) v[std::size_t(LS::Tree::idx_v[std::size_t(b)] + k)] = true;
+    return *this;
+  }
 };
 
 namespace detail {
@@ -162,18 +191,20 @@ Vec<N> smallCholeskySolve(const Mat<N, N>& L, const Vec<N>& b) {
 /// clamp-and-re-solve (the most violated free bound is fixed, then the free set is re-solved).
 /// Returns Singular if the unclamped A has rank < expected_rank, else Success. `passes` counts the
 /// least-squares solves, `active` tells whether a bound was fixed.
+/// `held` (optional) marks variables fixed at 0 from the start (known DoFs of the solve).
 template <int NC, int NU>
 LoopSolverStatus boxMinNormLsq(const Mat<NC, NU>& A, const Vec<NC>& b, const Vec<NU>& lo, const Vec<NU>& hi,
                                bool bounded, int expected_rank, Scalar rank_tol, Vec<NU>& x, int& passes,
-                               bool& active) {
+                               bool& active, const Vec<NU>* held = nullptr) {
   Vec<NU> freeMask = Vec<NU>::Ones();
+  if (held) freeMask -= *held;
   Vec<NU> xb = Vec<NU>::Zero();  // values of the clamped variables
   Mat<NC, NU> Af;
   Mat<NC, NC> M;
   PivotedCholesky<NC> chol;
   active = false;
   passes = 0;
-  if (expected_rank == NC) {
+  if (expected_rank == NC && !held) {
     // Fast path (full row rank expected): unpivoted Cholesky of A Aᵀ. A rank loss shows as a
     // (near-)zero pivot at the first dependent row; then fall through to the pivoted solve.
     M.noalias() = A.lazyProduct(A.transpose());
@@ -192,7 +223,7 @@ LoopSolverStatus boxMinNormLsq(const Mat<NC, NU>& A, const Vec<NC>& b, const Vec
     ++passes;
     // Small fixed sizes: lazyProduct keeps Eigen off its GEMM path (no blocking, no heap).
     Vec<NC> r = b;
-    if (pass == 0) {
+    if (pass == 0 && !held) {
       Af = A;
     } else {
       Af = A * freeMask.asDiagonal();
@@ -220,11 +251,34 @@ LoopSolverStatus boxMinNormLsq(const Mat<NC, NU>& A, const Vec<NC>& b, const Vec
   return LoopSolverStatus::Success;
 }
 
-template <class LS, bool Forward>
+/// The unknowns of a solve: forward (passive DoFs in the loops), inverse (parallel DoFs in the
+/// loops), or every non-base DoF in the loops (the diagnostic solve of TargetNotMet).
+enum class Role : std::uint8_t { Forward, Inverse, InLoop };
+template <class LS>
+constexpr bool inLoopJoint(int k) {
+  return LS::in_loop[std::size_t(k)] && LS::Tree::kinds[std::size_t(LS::Tree::bodyOfV(k))] != JointKind::FreeFlyer;
+}
+template <class LS>
+constexpr int countInLoop() {
+  int n = 0;
+  for (int k = 0; k < LS::NV; ++k) n += inLoopJoint<LS>(k) ? 1 : 0;
+  return n;
+}
+template <class LS, Role R>
 struct Unknowns {
-  static constexpr int N = Forward ? LS::NV_FORWARD : LS::NV_INVERSE;
+  static constexpr int N = R == Role::Forward ? LS::NV_FORWARD : R == Role::Inverse ? LS::NV_INVERSE : countInLoop<LS>();
   static constexpr std::array<int, std::size_t(N)> v = [] {
-    if constexpr (Forward) return LS::forward_v; else return LS::inverse_v;
+    if constexpr (R == Role::Forward) {
+      return LS::forward_v;
+    } else if constexpr (R == Role::Inverse) {
+      return LS::inverse_v;
+    } else {
+      std::array<int, std::size_t(N)> r{};
+      int n = 0;
+      for (int k = 0; k < LS::NV; ++k)
+        if (inLoopJoint<LS>(k)) r[std::size_t(n++)] = k;
+      return r;
+    }
   }();
   static constexpr bool containsV(int k) {
     for (int u : v)
@@ -242,24 +296,44 @@ struct Unknowns {
   }();
 };
 
-template <class LS, bool Forward>
-int expectedRank(const LoopModel<LS>& lm) {
-  const int r = Forward ? lm.rank_forward : lm.rank_inverse;
-  return r >= 0 ? r : std::min(LS::NC, Unknowns<LS, Forward>::N);
+/// Structural rank of the unknown columns (a lower bound for InLoop, which contains both sets),
+/// minus the held columns (removing k columns lowers the rank by at most k).
+template <class LS, Role R>
+int expectedRank(const LoopModel<LS>& lm, int held = 0) {
+  const int full = std::min(LS::NC, Unknowns<LS, R>::N);
+  const int f = lm.rank_forward >= 0 ? lm.rank_forward : std::min(LS::NC, LS::NV_FORWARD);
+  const int i = lm.rank_inverse >= 0 ? lm.rank_inverse : std::min(LS::NC, LS::NV_INVERSE);
+  const int r = R == Role::Forward ? (lm.rank_forward >= 0 ? f : full)
+                                   : R == Role::Inverse ? (lm.rank_inverse >= 0 ? i : full) : std::max(f, i);
+  return std::max(0, r - held);
 }
 
-template <class LS, bool Forward>
-void gatherColumns(const LoopData<LS>& ld, Mat<LS::NC, Unknowns<LS, Forward>::N>& A) {
-  using U = Unknowns<LS, Forward>;
+template <class LS, Role R>
+void gatherColumns(const LoopData<LS>& ld, Mat<LS::NC, Unknowns<LS, R>::N>& A) {
+  using U = Unknowns<LS, R>;
   for (int i = 0; i < U::N; ++i) A.col(i) = ld.J.col(U::v[std::size_t(i)]);
 }
 
-template <class LS, bool Forward>
+/// Held mask over the unknowns of role R from the per-DoF known flags (nullptr: none); returns
+/// the number of held unknowns.
+template <class LS, Role R>
+int heldMask(const std::array<bool, std::size_t(LS::NV)>* known, Vec<Unknowns<LS, R>::N>& held) {
+  using U = Unknowns<LS, R>;
+  int n = 0;
+  for (int i = 0; i < U::N; ++i) {
+    const bool h = known && (*known)[std::size_t(U::v[std::size_t(i)])];
+    held[i] = h ? 1.0 : 0.0;
+    n += h ? 1 : 0;
+  }
+  return n;
+}
+
+template <class LS, Role R>
 LoopSolverResult solvePosition(const Model<typename LS::Tree>& model, Data<typename LS::Tree>& data,
                                const LoopModel<LS>& lm, LoopData<LS>& ld, Vec<LS::NQ>& q,
-                               const LoopSolverOptions& opt) {
+                               const LoopSolverOptions& opt, const std::array<bool, std::size_t(LS::NV)>* known = nullptr) {
   using Tree = typename LS::Tree;
-  using U = Unknowns<LS, Forward>;
+  using U = Unknowns<LS, R>;
   constexpr int NU = U::N;
   LoopSolverResult res;
   if (!q.allFinite()) return res;
@@ -270,7 +344,9 @@ LoopSolverResult solvePosition(const Model<typename LS::Tree>& model, Data<typen
   const Scalar inf = std::numeric_limits<Scalar>::infinity();
   Scalar prev = inf;
   int stall = 0;
-  const int rank = expectedRank<LS, Forward>(lm);
+  Vec<NU> held;
+  const int nheld = heldMask<LS, R>(known, held);
+  const int rank = expectedRank<LS, R>(lm, nheld);
   for (int it = 0;; ++it) {
     // Placements and φ first; the Jacobians only if another Newton step is needed.
     forwardKinematics(model, data, qw);
@@ -298,7 +374,7 @@ LoopSolverResult solvePosition(const Model<typename LS::Tree>& model, Data<typen
     prev = res.residual;
     jointJacobiansFromPlacements(model, data);
     loopJacobianFromFrames<LS, false>(data, ld);
-    gatherColumns<LS, Forward>(ld, A);
+    gatherColumns<LS, R>(ld, A);
     for (int i = 0; i < NU; ++i) {
       const int iq = U::revolute_q[std::size_t(i)];
       if (iq >= 0) {
@@ -311,7 +387,8 @@ LoopSolverResult solvePosition(const Model<typename LS::Tree>& model, Data<typen
     }
     int passes = 0;
     const LoopSolverStatus st = boxMinNormLsq<LS::NC, NU>(A, Vec<LS::NC>(-ld.phi), lo, hi, opt.enforce_bounds, rank,
-                                                          opt.rank_tolerance, dx, passes, res.bounds_active);
+                                                          opt.rank_tolerance, dx, passes, res.bounds_active,
+                                                          nheld > 0 ? &held : nullptr);
     if (st != LoopSolverStatus::Success) {
       res.status = st;
       return res;
@@ -330,15 +407,18 @@ LoopSolverResult solvePosition(const Model<typename LS::Tree>& model, Data<typen
 }
 
 /// Shared by the velocity and acceleration solvers: A x = b for the unknowns, b given.
-template <class LS, bool Forward>
+/// Held unknowns keep their values in `out` (b already contains their contribution).
+template <class LS, Role R>
 LoopSolverResult solveLinear(const Model<typename LS::Tree>& model, const LoopModel<LS>& lm, const LoopData<LS>& ld,
                              const Vec<LS::NC>& b, bool velocityBounds, Vec<LS::NV>& out,
-                             const LoopSolverOptions& opt) {
-  using U = Unknowns<LS, Forward>;
+                             const LoopSolverOptions& opt, const std::array<bool, std::size_t(LS::NV)>* known) {
+  using U = Unknowns<LS, R>;
   constexpr int NU = U::N;
   LoopSolverResult res;
   Mat<LS::NC, NU> A;
-  gatherColumns<LS, Forward>(ld, A);
+  gatherColumns<LS, R>(ld, A);
+  Vec<NU> held;
+  const int nheld = heldMask<LS, R>(known, held);
   Vec<NU> lo, hi, x;
   for (int i = 0; i < NU; ++i) {
     const Scalar lim = model.velocityLimit[U::v[std::size_t(i)]];
@@ -346,8 +426,8 @@ LoopSolverResult solveLinear(const Model<typename LS::Tree>& model, const LoopMo
     hi[i] = lim;
   }
   const LoopSolverStatus st =
-      boxMinNormLsq<LS::NC, NU>(A, b, lo, hi, velocityBounds && opt.enforce_bounds, expectedRank<LS, Forward>(lm),
-                                opt.rank_tolerance, x, res.iterations, res.bounds_active);
+      boxMinNormLsq<LS::NC, NU>(A, b, lo, hi, velocityBounds && opt.enforce_bounds, expectedRank<LS, R>(lm, nheld),
+                                opt.rank_tolerance, x, res.iterations, res.bounds_active, nheld > 0 ? &held : nullptr);
   if (st != LoopSolverStatus::Success) {
     res.status = st;
     return res;
@@ -362,39 +442,154 @@ LoopSolverResult solveLinear(const Model<typename LS::Tree>& model, const LoopMo
     res.status = LoopSolverStatus::Unreachable;
     return res;
   }
-  for (int i = 0; i < NU; ++i) out[U::v[std::size_t(i)]] = x[i];
+  for (int i = 0; i < NU; ++i)
+    if (held[i] == 0) out[U::v[std::size_t(i)]] = x[i];
   res.status = LoopSolverStatus::Success;
   return res;
 }
 
-template <class LS, bool Forward>
+template <class LS, Role R>
 LoopSolverResult solveVelocity(const Model<typename LS::Tree>& model, Data<typename LS::Tree>& data,
                                const LoopModel<LS>& lm, LoopData<LS>& ld, const Vec<LS::NQ>& q, Vec<LS::NV>& v,
-                               const LoopSolverOptions& opt) {
-  using U = Unknowns<LS, Forward>;
+                               const LoopSolverOptions& opt, const std::array<bool, std::size_t(LS::NV)>* known = nullptr) {
+  using U = Unknowns<LS, R>;
   if (!q.allFinite() || !v.allFinite()) return {};
   computeJointJacobians(model, data, q);
   computeLoopJacobian(model, data, lm, ld);
   Vec<LS::NV> vfix = v;
-  for (int u : U::v) vfix[u] = 0;
+  for (int u : U::v)
+    if (!known || !(*known)[std::size_t(u)]) vfix[u] = 0;
   const Vec<LS::NC> b = -ld.J.lazyProduct(vfix);
-  return solveLinear<LS, Forward>(model, lm, ld, b, true, v, opt);
+  return solveLinear<LS, R>(model, lm, ld, b, true, v, opt, known);
 }
 
-template <class LS, bool Forward>
+template <class LS, Role R>
 LoopSolverResult solveAcceleration(const Model<typename LS::Tree>& model, Data<typename LS::Tree>& data,
                                    const LoopModel<LS>& lm, LoopData<LS>& ld, const Vec<LS::NQ>& q,
-                                   const Vec<LS::NV>& v, Vec<LS::NV>& a, const LoopSolverOptions& opt) {
-  using U = Unknowns<LS, Forward>;
+                                   const Vec<LS::NV>& v, Vec<LS::NV>& a, const LoopSolverOptions& opt,
+                                   const std::array<bool, std::size_t(LS::NV)>* known = nullptr) {
+  using U = Unknowns<LS, R>;
   if (!q.allFinite() || !v.allFinite() || !a.allFinite()) return {};
   computeJointJacobians(model, data, q);
   computeLoopJacobian(model, data, lm, ld);
   computeBiasAccelerations(model, data, q, v);
   computeLoopBias(model, data, lm, ld);
   Vec<LS::NV> afix = a;
-  for (int u : U::v) afix[u] = 0;
+  for (int u : U::v)
+    if (!known || !(*known)[std::size_t(u)]) afix[u] = 0;
   const Vec<LS::NC> b = ld.gamma - ld.J.lazyProduct(afix);
-  return solveLinear<LS, Forward>(model, lm, ld, b, false, a, opt);
+  return solveLinear<LS, R>(model, lm, ld, b, false, a, opt, known);
+}
+
+/// Failures a diagnostic solve can explain (Singular and InvalidInput stay as they are: a lost rank
+/// of the unknown columns is a singularity of the mechanism, whatever the held values).
+inline bool explainable(LoopSolverStatus s) {
+  return s == LoopSolverStatus::Unreachable || s == LoopSolverStatus::MaxIterations;
+}
+
+/// After a failed held solve `r` (role R, held DoFs `known`): solve again with role D (the held DoFs
+/// free) on copies; if that closes the loops, report `status` and the held DoF that moved most.
+/// `solve(role-tag, x)` runs the level's solver on the copy x; `delta(x0, x1, k)` measures DoF k.
+template <class LS, Role D, class Solve, class Delta, class X>
+LoopSolverResult diagnose(LoopSolverResult r, LoopSolverStatus status, const std::array<bool, std::size_t(LS::NV)>& known,
+                          const X& x0, Solve&& solve, Delta&& delta) {
+  if (!explainable(r.status)) return r;
+  X x = x0;
+  const LoopSolverResult free = solve(x);
+  if (!free.ok()) return r;
+  r.status = status;
+  r.moved = 0;
+  r.moved_v = -1;
+  for (int k : Unknowns<LS, D>::v)
+    if (known[std::size_t(k)]) {
+      const Scalar m = std::abs(delta(x0, x, k));
+      if (r.moved_v < 0 || m > r.moved) {
+        r.moved = m;
+        r.moved_v = k;
+      }
+    }
+  return r;
+}
+
+/// Known flags of an inverse solve: the serial DoFs in the loops (the targets) plus `extra`.
+template <class LS>
+std::array<bool, std::size_t(LS::NV)> inverseTargets(const LoopKnowns<LS>* extra) {
+  std::array<bool, std::size_t(LS::NV)> t{};
+  for (int k : Unknowns<LS, Role::InLoop>::v)
+    t[std::size_t(k)] = LS::Tree::mechanisms[std::size_t(LS::Tree::bodyOfV(k))] == Mechanism::Serial;
+  if (extra)
+    for (int k = 0; k < LS::NV; ++k) t[std::size_t(k)] = t[std::size_t(k)] || extra->v[std::size_t(k)];
+  return t;
+}
+
+/// |Δ| of DoF k between two configurations (the joint's difference, component of k).
+template <class Tree>
+Scalar configurationDelta(const Model<Tree>& model, const Vec<Tree::NQ>& q0, const Vec<Tree::NQ>& q1, int k) {
+  Vec<Tree::NV> d;
+  difference(model, q0, q1, d);
+  return d[k];
+}
+
+template <class LS>
+LoopSolverResult forwardPositionKnown(const Model<typename LS::Tree>& model, Data<typename LS::Tree>& data,
+                                      const LoopModel<LS>& lm, LoopData<LS>& ld, Vec<LS::NQ>& q,
+                                      const LoopSolverOptions& opt, const LoopKnowns<LS>& known) {
+  const LoopSolverResult r = solvePosition<LS, Role::Forward>(model, data, lm, ld, q, opt, &known.v);
+  return diagnose<LS, Role::Forward>(
+      r, LoopSolverStatus::KnownJointMoved, known.v, Vec<LS::NQ>(q),
+      [&](Vec<LS::NQ>& x) { return solvePosition<LS, Role::Forward>(model, data, lm, ld, x, opt); },
+      [&](const Vec<LS::NQ>& a, const Vec<LS::NQ>& b, int k) { return configurationDelta(model, a, b, k); });
+}
+
+template <class LS>
+LoopSolverResult inversePosition(const Model<typename LS::Tree>& model, Data<typename LS::Tree>& data,
+                                 const LoopModel<LS>& lm, LoopData<LS>& ld, Vec<LS::NQ>& q, const LoopSolverOptions& opt,
+                                 const LoopKnowns<LS>* extra) {
+  const auto targets = inverseTargets(extra);
+  const LoopSolverResult r = solvePosition<LS, Role::Inverse>(model, data, lm, ld, q, opt, extra ? &targets : nullptr);
+  return diagnose<LS, Role::InLoop>(
+      r, LoopSolverStatus::TargetNotMet, targets, Vec<LS::NQ>(q),
+      [&](Vec<LS::NQ>& x) { return solvePosition<LS, Role::InLoop>(model, data, lm, ld, x, opt); },
+      [&](const Vec<LS::NQ>& a, const Vec<LS::NQ>& b, int k) { return configurationDelta(model, a, b, k); });
+}
+
+template <class LS, Role R, bool Acceleration>
+LoopSolverResult linearSolve(const Model<typename LS::Tree>& model, Data<typename LS::Tree>& data,
+                             const LoopModel<LS>& lm, LoopData<LS>& ld, const Vec<LS::NQ>& q, const Vec<LS::NV>* v,
+                             Vec<LS::NV>& x, const LoopSolverOptions& opt,
+                             const std::array<bool, std::size_t(LS::NV)>* known) {
+  if constexpr (Acceleration) return solveAcceleration<LS, R>(model, data, lm, ld, q, *v, x, opt, known);
+  else return solveVelocity<LS, R>(model, data, lm, ld, q, x, opt, known);
+}
+
+inline Scalar vectorDelta(const auto& a, const auto& b, int k) { return b[k] - a[k]; }
+
+/// Forward velocity / acceleration with optional known (sensed) DoFs.
+template <class LS, bool Acceleration>
+LoopSolverResult forwardLinear(const Model<typename LS::Tree>& model, Data<typename LS::Tree>& data,
+                               const LoopModel<LS>& lm, LoopData<LS>& ld, const Vec<LS::NQ>& q, const Vec<LS::NV>* v,
+                               Vec<LS::NV>& x, const LoopSolverOptions& opt, const LoopKnowns<LS>* known) {
+  const LoopSolverResult r =
+      linearSolve<LS, Role::Forward, Acceleration>(model, data, lm, ld, q, v, x, opt, known ? &known->v : nullptr);
+  if (!known) return r;
+  return diagnose<LS, Role::Forward>(
+      r, LoopSolverStatus::KnownJointMoved, known->v, Vec<LS::NV>(x),
+      [&](Vec<LS::NV>& y) { return linearSolve<LS, Role::Forward, Acceleration>(model, data, lm, ld, q, v, y, opt, nullptr); },
+      [](const Vec<LS::NV>& a, const Vec<LS::NV>& b, int k) { return vectorDelta(a, b, k); });
+}
+
+/// Inverse velocity / acceleration; TargetNotMet when only a move of a target would close them.
+template <class LS, bool Acceleration>
+LoopSolverResult inverseLinear(const Model<typename LS::Tree>& model, Data<typename LS::Tree>& data,
+                               const LoopModel<LS>& lm, LoopData<LS>& ld, const Vec<LS::NQ>& q, const Vec<LS::NV>* v,
+                               Vec<LS::NV>& x, const LoopSolverOptions& opt, const LoopKnowns<LS>* extra) {
+  const auto targets = inverseTargets(extra);
+  const LoopSolverResult r =
+      linearSolve<LS, Role::Inverse, Acceleration>(model, data, lm, ld, q, v, x, opt, extra ? &targets : nullptr);
+  return diagnose<LS, Role::InLoop>(
+      r, LoopSolverStatus::TargetNotMet, targets, Vec<LS::NV>(x),
+      [&](Vec<LS::NV>& y) { return linearSolve<LS, Role::InLoop, Acceleration>(model, data, lm, ld, q, v, y, opt, nullptr); },
+      [](const Vec<LS::NV>& a, const Vec<LS::NV>& b, int k) { return vectorDelta(a, b, k); });
 }
 
 }  // namespace detail
@@ -408,7 +603,7 @@ void initializeLoopModel(const Model<typename LS::Tree>& model, Data<typename LS
   computeJointJacobians(model, data, q_ref);
   computeLoopJacobian(model, data, lm, ld);
   auto rankOf = [&](auto fwd) {
-    constexpr bool F = decltype(fwd)::value;
+    constexpr detail::Role F = decltype(fwd)::value ? detail::Role::Forward : detail::Role::Inverse;
     Mat<LS::NC, detail::Unknowns<LS, F>::N> A;
     detail::gatherColumns<LS, F>(ld, A);
     detail::PivotedCholesky<LS::NC> chol;
@@ -425,44 +620,75 @@ template <class LS>
 LoopSolverResult solveForwardPosition(const Model<typename LS::Tree>& model, Data<typename LS::Tree>& data,
                                       const LoopModel<LS>& lm, LoopData<LS>& ld, Vec<LS::NQ>& q,
                                       const LoopSolverOptions& opt = {}) {
-  return detail::solvePosition<LS, true>(model, data, lm, ld, q, opt);
+  return detail::solvePosition<LS, detail::Role::Forward>(model, data, lm, ld, q, opt);
 }
-/// Forward velocity kinematics (eq. 8): passive loop velocities from the others, at a closed q.
+/// The same with sensed passive DoFs `known` held at their values in q (encoders on passive
+/// joints); KnownJointMoved if the loops close only when one of them moves.
+template <class LS>
+LoopSolverResult solveForwardPosition(const Model<typename LS::Tree>& model, Data<typename LS::Tree>& data,
+                                      const LoopModel<LS>& lm, LoopData<LS>& ld, Vec<LS::NQ>& q,
+                                      const LoopKnowns<LS>& known, const LoopSolverOptions& opt = {}) {
+  return detail::forwardPositionKnown(model, data, lm, ld, q, opt, known);
+}
+/// Forward velocity kinematics (eq. 8): passive loop velocities from the others, at a closed q
+/// (optionally with sensed passive velocities `known` held at their values in v).
 template <class LS>
 LoopSolverResult solveForwardVelocity(const Model<typename LS::Tree>& model, Data<typename LS::Tree>& data,
                                       const LoopModel<LS>& lm, LoopData<LS>& ld, const Vec<LS::NQ>& q,
                                       Vec<LS::NV>& v, const LoopSolverOptions& opt = {}) {
-  return detail::solveVelocity<LS, true>(model, data, lm, ld, q, v, opt);
+  return detail::forwardLinear<LS, false>(model, data, lm, ld, q, nullptr, v, opt, static_cast<const LoopKnowns<LS>*>(nullptr));
+}
+template <class LS>
+LoopSolverResult solveForwardVelocity(const Model<typename LS::Tree>& model, Data<typename LS::Tree>& data,
+                                      const LoopModel<LS>& lm, LoopData<LS>& ld, const Vec<LS::NQ>& q,
+                                      Vec<LS::NV>& v, const LoopKnowns<LS>& known, const LoopSolverOptions& opt = {}) {
+  return detail::forwardLinear<LS, false>(model, data, lm, ld, q, nullptr, v, opt, &known);
 }
 /// Forward acceleration kinematics (eq. 6 as the objective): passive loop accelerations so that
-/// J_l v̇ = γ, at a closed (q, v).
+/// J_l v̇ = γ, at a closed (q, v) (optionally with known accelerations held).
 template <class LS>
 LoopSolverResult solveForwardAcceleration(const Model<typename LS::Tree>& model, Data<typename LS::Tree>& data,
                                           const LoopModel<LS>& lm, LoopData<LS>& ld, const Vec<LS::NQ>& q,
                                           const Vec<LS::NV>& v, Vec<LS::NV>& a, const LoopSolverOptions& opt = {}) {
-  return detail::solveAcceleration<LS, true>(model, data, lm, ld, q, v, a, opt);
+  return detail::forwardLinear<LS, true>(model, data, lm, ld, q, &v, a, opt, nullptr);
+}
+template <class LS>
+LoopSolverResult solveForwardAcceleration(const Model<typename LS::Tree>& model, Data<typename LS::Tree>& data,
+                                          const LoopModel<LS>& lm, LoopData<LS>& ld, const Vec<LS::NQ>& q,
+                                          const Vec<LS::NV>& v, Vec<LS::NV>& a, const LoopKnowns<LS>& known,
+                                          const LoopSolverOptions& opt = {}) {
+  return detail::forwardLinear<LS, true>(model, data, lm, ld, q, &v, a, opt, &known);
 }
 /// Inverse position kinematics / SPIK (eq. 7 with the parallel DoFs as unknowns): motor (and rod)
 /// coordinates that realise the serial coordinates in q (e.g. ankle pitch/roll targets).
+/// TargetNotMet (moved_v: the serial DoF) when the loops close only with a target moved:
+/// inconsistent targets, or motors at their bounds. `held` (overload) holds more DoFs (parallel
+/// ones the caller treats as targets too) at their values in q.
 template <class LS>
 LoopSolverResult solveInversePosition(const Model<typename LS::Tree>& model, Data<typename LS::Tree>& data,
                                       const LoopModel<LS>& lm, LoopData<LS>& ld, Vec<LS::NQ>& q,
                                       const LoopSolverOptions& opt = {}) {
-  return detail::solvePosition<LS, false>(model, data, lm, ld, q, opt);
+  return detail::inversePosition<LS>(model, data, lm, ld, q, opt, nullptr);
+}
+template <class LS>
+LoopSolverResult solveInversePosition(const Model<typename LS::Tree>& model, Data<typename LS::Tree>& data,
+                                      const LoopModel<LS>& lm, LoopData<LS>& ld, Vec<LS::NQ>& q,
+                                      const LoopKnowns<LS>& held, const LoopSolverOptions& opt = {}) {
+  return detail::inversePosition(model, data, lm, ld, q, opt, &held);
 }
 /// Inverse velocity kinematics (eq. 8, parallel unknowns): motor rates from serial rates.
 template <class LS>
 LoopSolverResult solveInverseVelocity(const Model<typename LS::Tree>& model, Data<typename LS::Tree>& data,
                                       const LoopModel<LS>& lm, LoopData<LS>& ld, const Vec<LS::NQ>& q,
                                       Vec<LS::NV>& v, const LoopSolverOptions& opt = {}) {
-  return detail::solveVelocity<LS, false>(model, data, lm, ld, q, v, opt);
+  return detail::inverseLinear<LS, false>(model, data, lm, ld, q, nullptr, v, opt, nullptr);
 }
 /// Inverse acceleration kinematics: parallel accelerations with J_l v̇ = γ from serial accelerations.
 template <class LS>
 LoopSolverResult solveInverseAcceleration(const Model<typename LS::Tree>& model, Data<typename LS::Tree>& data,
                                           const LoopModel<LS>& lm, LoopData<LS>& ld, const Vec<LS::NQ>& q,
                                           const Vec<LS::NV>& v, Vec<LS::NV>& a, const LoopSolverOptions& opt = {}) {
-  return detail::solveAcceleration<LS, false>(model, data, lm, ld, q, v, a, opt);
+  return detail::inverseLinear<LS, true>(model, data, lm, ld, q, &v, a, opt, nullptr);
 }
 
 }  // namespace spwbc

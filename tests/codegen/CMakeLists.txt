@@ -6,7 +6,7 @@ if(NOT TARGET mujoco::mujoco)
   message(FATAL_ERROR "MuJoCo (libmujoco-dev) is required for the tests: bash scripts/deps.sh installs it")
 endif()
 set(SPWBC_CODEGEN_TARGET spwbc_codegen)  # tools/codegen, configured after tests/
-spwbc_add_gtest(test_codegen SOURCES test_codegen.cpp test_loop_roles.cpp LABELS "unit;mujoco" LIBS mujoco::mujoco)
+spwbc_add_gtest(test_codegen SOURCES test_codegen.cpp test_loop_roles.cpp LABELS "unit;mujoco;nomalloc" LIBS mujoco::mujoco)
 set(SPWBC_CODEGEN_MODELS fourbar knee_leg ankle ball_weld)
 spwbc_generate_model(TARGET test_codegen MJCF ${PROJECT_SOURCE_DIR}/models/biped.xml HEADER gen_biped.hpp NAMESPACE gen_biped)
 foreach(model ${SPWBC_CODEGEN_MODELS})

@@ -7,11 +7,12 @@ if(NOT TARGET mujoco::mujoco)
 endif()
 set(SPWBC_CODEGEN_TARGET spwbc_codegen)  # tools/codegen, configured after tests/
 spwbc_add_gtest(test_codegen SOURCES test_codegen.cpp test_loop_roles.cpp LABELS "unit;mujoco;nomalloc" LIBS mujoco::mujoco)
-set(SPWBC_CODEGEN_MODELS fourbar knee_leg ankle ball_weld)
+set(SPWBC_CODEGEN_MODELS fourbar fourbar_reversed knee_leg ankle ball_weld)
 spwbc_generate_model(TARGET test_codegen MJCF ${PROJECT_SOURCE_DIR}/models/biped.xml HEADER gen_biped.hpp NAMESPACE gen_biped)
 foreach(model ${SPWBC_CODEGEN_MODELS})
   spwbc_generate_model(TARGET test_codegen MJCF ${model}.xml)
 endforeach()
+spwbc_generate_model(TARGET test_codegen URDF fourbar.urdf LOOPS fourbar_urdf_loops.txt HEADER fourbar_urdf.hpp)
 
 # Unsupported constructs: the tool exits non-zero, names file:line and the element, writes nothing.
 foreach(bad tendon slide free_not_root two_joints missing_inertia equality_joint)

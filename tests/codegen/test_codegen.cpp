@@ -16,6 +16,8 @@
 #include "ankle.hpp"
 #include "ball_weld.hpp"
 #include "fourbar.hpp"
+#include "fourbar_reversed.hpp"
+#include "fourbar_urdf.hpp"
 #include "gen_biped.hpp"
 #include "knee_leg.hpp"
 #include "spwbc/algorithms/crba.hpp"
@@ -261,6 +263,7 @@ void checkAgainstMujoco(const char* file, const Gen& gen, int samples, Scalar sp
     static Vec<ns::Tree::NQ> referenceConfiguration() { return ns::referenceConfiguration(); } \
   };
 SPWBC_GEN_ADAPTER(fourbar)
+SPWBC_GEN_ADAPTER(fourbar_reversed)
 SPWBC_GEN_ADAPTER(knee_leg)
 SPWBC_GEN_ADAPTER(ankle)
 SPWBC_GEN_ADAPTER(ball_weld)
@@ -289,6 +292,55 @@ TEST(CodegenMujoco, PlanarFourBar) {
   EXPECT_EQ(model.effortLimit[0], 10.0);                   // |gear 2| x max|ctrlrange -5..4|
   const auto frames = fourbar::makeFrames();
   EXPECT_EQ(frames[fourbar::Frames::rocker_tip].body, fourbar::Bodies::rocker);
+}
+
+TEST(CodegenMujoco, PlanarFourBarConnectBodiesReversed) {
+  // body1 = rocker, body2 = coupler: the closure is SphericalClosure<rocker, coupler>, and
+  // J_l = -efc_J P, φ = -efc_pos hold unchanged (docs/conventions.md).
+  static_assert(std::is_same_v<fourbar_reversed::Loops,
+                               LoopSet<fourbar_reversed::Tree, SphericalClosure<fourbar_reversed::Bodies::rocker,
+                                                                                fourbar_reversed::Bodies::coupler>>>);
+  Measured e;
+  checkAgainstMujoco<fourbar_reversed::Tree, fourbar_reversed::Loops, fourbar_reversed::MujocoIndex>(
+      "fourbar_reversed.xml", fourbar_reversed_gen{}, 100, 0.5, e);
+  expectAgreement(e);
+}
+
+TEST(CodegenUrdf, FourBarFromUrdfAndLoopFileEqualsTheMjcfOne) {
+  // Same mechanism, other path: URDF (MuJoCo's URDF importer; the fixed root link becomes the
+  // world) + the loop side file (closure point computed at qpos0 by the tool) vs fourbar.xml.
+  using U = fourbar_urdf::Tree;
+  static_assert(U::NB == 3 && U::NV == 3 && fourbar_urdf::Loops::NC == 3);
+  static_assert(U::actuations[0] == Actuation::Actuated && U::actuations[1] == Actuation::Passive);
+  const auto mu = fourbar_urdf::makeModel();
+  const auto mx = fourbar::makeModel();
+  EXPECT_EQ(mu.effortLimit[0], 10.0);   // <limit effort="10">
+  EXPECT_EQ(mu.velocityLimit[0], 5.0);  // <limit velocity="5">
+  const auto lu = fourbar_urdf::makeLoopModel(mu);
+  const auto lx = fourbar::makeLoopModel(mx);
+  EXPECT_EQ(lu.rank_forward, lx.rank_forward);
+  static Data<U> du;
+  static fourbar::Data dx;
+  LoopData<fourbar_urdf::Loops> ldu;
+  fourbar::LoopData ldx;
+  std::mt19937 rng(spwbc::test::kSeed);
+  WorstError w("fourbar URDF vs MJCF: H, C+g, J_l, phi");
+  for (int n = 0; n < 50; ++n) {
+    const Vec<3> q = spwbc::test::randomVector<3>(rng, 1.0), v = spwbc::test::randomVector<3>(rng);
+    crba(mu, du, q);
+    crba(mx, dx, q);
+    w.add((du.M - dx.M).cwiseAbs().maxCoeff());
+    nonLinearEffects(mu, du, q, v);
+    nonLinearEffects(mx, dx, q, v);
+    w.add((du.nle - dx.nle).cwiseAbs().maxCoeff());
+    computeJointJacobians(mu, du, q);
+    computeJointJacobians(mx, dx, q);
+    computeLoopJacobian(mu, du, lu, ldu);
+    computeLoopJacobian(mx, dx, lx, ldx);
+    w.add((ldu.J - ldx.J).cwiseAbs().maxCoeff());
+    w.add((ldu.phi - ldx.phi).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(w.value(), 1e-13);  // measured ~1e-16 (17-digit numbers through two parsers)
 }
 
 TEST(CodegenMujoco, ParallelogramKneeLeg) {

@@ -341,6 +341,35 @@ int main(int argc, char** argv) {
     b.effort += gear * force >= 1e10 ? 1e10 : gear * force;
   }
 
+  // --- URDF has no <actuator>: a joint is actuated iff its <limit effort="E"> has E > 0 (the effort
+  // limit); its <limit velocity="V"> is the velocity limit. (MuJoCo's importer drops both.)
+  std::vector<double> velocityLimit(static_cast<std::size_t>(NB), 0.0);
+  if (urdf) {
+    for (auto& b : B) {
+      if (b.type != mjJNT_HINGE) continue;
+      const std::string jn = mjName(m, mjOBJ_JOINT, b.jnt);
+      std::size_t pos = 0;
+      while ((pos = src.text.find("<joint", pos)) != std::string::npos) {
+        const std::size_t end = src.text.find("</joint>", pos);
+        const std::string elem = src.text.substr(pos, end == std::string::npos ? std::string::npos : end - pos);
+        pos += 6;
+        if (elem.find("name=\"" + jn + "\"") == std::string::npos) continue;
+        auto attr = [&](const char* a) {
+          const std::size_t l = elem.find("<limit");
+          if (l == std::string::npos) return 0.0;
+          const std::size_t k = elem.find(std::string(a) + "=\"", l);
+          return k == std::string::npos ? 0.0 : std::atof(elem.c_str() + k + std::strlen(a) + 2);
+        };
+        if (attr("effort") > 0) {
+          b.actuated = true;
+          b.effort = attr("effort");
+        }
+        velocityLimit[static_cast<std::size_t>(&b - B.data())] = attr("velocity");
+        break;
+      }
+    }
+  }
+
   // --- loops: <equality> connect -> SphericalClosure (3 rows), weld -> WeldClosure (6 rows)
   std::vector<Loop> loops;
   auto worldFrame = [&](int mjBody, const Vec3& pointMjBody, Mat3& R, Vec3& p) {
@@ -638,7 +667,7 @@ int main(int argc, char** argv) {
   // makeModel
   o << "/// Placements, axes, inertias (about each body's origin, from MuJoCo's compiled inertials), limits\n";
   o << "/// (hinge ranges; effort = |gear| x force bound of the joint's actuators), names, gravity.\n";
-  o << "/// MJCF has no velocity limits: velocityLimit stays at Model's default (1e10).\n";
+  o << "/// MJCF has no velocity limits: velocityLimit stays at Model's default (1e10) (URDF: <limit velocity>).\n";
   o << "inline Model makeModel() {\n  Model m;\n";
   o << "  for (int i = 0; i < Tree::NB; ++i) m.names[std::size_t(i)] = kBodyNames[std::size_t(i)];\n";
   o << "  m.gravity = " << vec3(Vec3(m->opt.gravity)) << ";\n";
@@ -655,6 +684,7 @@ int main(int argc, char** argv) {
       o << "  m.upperPositionLimit[" << b.iq << "] = " << num(b.hi) << ";\n";
     }
     if (b.actuated) o << "  m.effortLimit[" << b.iv << "] = " << num(b.effort) << ";\n";
+    if (velocityLimit[std::size_t(i)] > 0) o << "  m.velocityLimit[" << b.iv << "] = " << num(velocityLimit[std::size_t(i)]) << ";\n";
   }
   o << "  return m;\n}\n\n";
 

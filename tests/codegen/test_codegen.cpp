@@ -8,6 +8,7 @@
 //     forward solver, the closure then confirmed by MuJoCo's efc_pos).
 #include <mujoco/mujoco.h>
 
+#include <algorithm>
 #include <random>
 #include <string>
 #include <type_traits>
@@ -31,6 +32,34 @@ namespace {
 using namespace spwbc;
 using spwbc::test::WorstError;
 using MatX = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+/// Worst |difference| of H, C+g, J_l (and φ) and γ between two models of the same mechanism with
+/// the same q / v layout (each a Model, LoopModel, Data, LoopData tuple), at (q, v).
+struct PairErrors {
+  double M = 0, nle = 0, J = 0, gamma = 0;
+};
+template <class MA, class LA, class DA, class LDA, class MB, class LB, class DB, class LDB, class Q, class V>
+PairErrors compareModels(const MA& ma, const LA& la, DA& da, LDA& lda, const MB& mb, const LB& lb, DB& db, LDB& ldb,
+                         const Q& q, const V& v) {
+  PairErrors e;
+  crba(ma, da, q);
+  crba(mb, db, q);
+  e.M = (da.M - db.M).cwiseAbs().maxCoeff();
+  nonLinearEffects(ma, da, q, v);
+  nonLinearEffects(mb, db, q, v);
+  e.nle = (da.nle - db.nle).cwiseAbs().maxCoeff();
+  computeJointJacobians(ma, da, q);
+  computeJointJacobians(mb, db, q);
+  computeLoopJacobian(ma, da, la, lda);
+  computeLoopJacobian(mb, db, lb, ldb);
+  e.J = std::max((lda.J - ldb.J).cwiseAbs().maxCoeff(), (lda.phi - ldb.phi).cwiseAbs().maxCoeff());
+  computeBiasAccelerations(ma, da, q, v);
+  computeBiasAccelerations(mb, db, q, v);
+  computeLoopBias(ma, da, la, lda);
+  computeLoopBias(mb, db, lb, ldb);
+  e.gamma = (lda.gamma - ldb.gamma).cwiseAbs().maxCoeff();
+  return e;
+}
 
 // ------------------------------------------------------------------------------------------------
 // Round trip: models/biped.xml -> header == robots/biped.hpp + robots/biped_loops.hpp
@@ -116,22 +145,11 @@ TEST(CodegenRoundTrip, BipedDynamicsLoopsAndSpikEqualReference) {
     ++closed;
     wQ.add((qr - qg).cwiseAbs().maxCoeff());
     const Vec<34> v = spwbc::test::randomVector<34>(rng);
-    crba(ref, dr, qr);
-    crba(gen, dg, qr);
-    wM.add((dr.M - dg.M).cwiseAbs().maxCoeff());
-    nonLinearEffects(ref, dr, qr, v);
-    nonLinearEffects(gen, dg, qr, v);
-    wC.add((dr.nle - dg.nle).cwiseAbs().maxCoeff());
-    computeJointJacobians(ref, dr, qr);
-    computeJointJacobians(gen, dg, qr);
-    computeLoopJacobian(ref, dr, lref, lr);
-    computeLoopJacobian(gen, dg, lgen, lg);
-    wJ.add((lr.J - lg.J).cwiseAbs().maxCoeff());
-    computeBiasAccelerations(ref, dr, qr, v);
-    computeBiasAccelerations(gen, dg, qr, v);
-    computeLoopBias(ref, dr, lref, lr);
-    computeLoopBias(gen, dg, lgen, lg);
-    wG.add((lr.gamma - lg.gamma).cwiseAbs().maxCoeff());
+    const PairErrors e = compareModels(ref, lref, dr, lr, gen, lgen, dg, lg, qr, v);
+    wM.add(e.M);
+    wC.add(e.nle);
+    wJ.add(e.J);
+    wG.add(e.gamma);
   }
   EXPECT_GT(closed, 150);
   // The two models differ by MuJoCo's inertia round trip (≤ 1e-17): measured ≤ 1e-14.
@@ -324,21 +342,11 @@ TEST(CodegenUrdf, FourBarFromUrdfAndLoopFileEqualsTheMjcfOne) {
   LoopData<fourbar_urdf::Loops> ldu;
   fourbar::LoopData ldx;
   std::mt19937 rng(spwbc::test::kSeed);
-  WorstError w("fourbar URDF vs MJCF: H, C+g, J_l, phi");
+  WorstError w("fourbar URDF vs MJCF: H, C+g, J_l, phi, gamma");
   for (int n = 0; n < 50; ++n) {
     const Vec<3> q = spwbc::test::randomVector<3>(rng, 1.0), v = spwbc::test::randomVector<3>(rng);
-    crba(mu, du, q);
-    crba(mx, dx, q);
-    w.add((du.M - dx.M).cwiseAbs().maxCoeff());
-    nonLinearEffects(mu, du, q, v);
-    nonLinearEffects(mx, dx, q, v);
-    w.add((du.nle - dx.nle).cwiseAbs().maxCoeff());
-    computeJointJacobians(mu, du, q);
-    computeJointJacobians(mx, dx, q);
-    computeLoopJacobian(mu, du, lu, ldu);
-    computeLoopJacobian(mx, dx, lx, ldx);
-    w.add((ldu.J - ldx.J).cwiseAbs().maxCoeff());
-    w.add((ldu.phi - ldx.phi).cwiseAbs().maxCoeff());
+    const PairErrors e = compareModels(mu, lu, du, ldu, mx, lx, dx, ldx, q, v);
+    w.add(std::max({e.M, e.nle, e.J, e.gamma}));
   }
   EXPECT_LT(w.value(), 1e-13);  // measured ~1e-16 (17-digit numbers through two parsers)
 }

@@ -1,0 +1,404 @@
+#pragma once
+/// @file bloesch_ekf.hpp
+/// Floating-base state estimator fusing an IMU with leg kinematics: the extended Kalman filter of
+/// Bloesch et al. 2013 ("State estimation for legged robots – consistent fusion of leg kinematics
+/// and IMU", the paper's ref. [33]). Fixed size (NF feet), no heap, no throw. docs/estimation.md
+/// has the derivation, the unobservable directions and the measured accuracy.
+///
+/// State x = (p, v, R, d_1..d_NF, b_a, b_g):
+///   p, v  base (IMU) origin position and velocity, world;     R  world ← base orientation;
+///   d_i   contact point of foot i (sole centre), world;        b_a, b_g  accelerometer / gyro biases.
+/// Error state δx (N = 15 + 3 NF), order [δp, δv, δθ, δd_1..δd_NF, δb_a, δb_g], with
+///   p = p̂ + δp, v = v̂ + δv, R = Exp(δθ) R̂ (world-frame orientation error), d_i = d̂_i + δd_i, b = b̂ + δb.
+///
+/// Prediction (IMU: specific force f̃, angular rate ω̃, base frame), u = f̃ − b̂_a, w = ω̃ − b̂_g,
+/// a = R̂ u + g (eq. (29)-(33) of Bloesch, first-order hold of the IMU over dt):
+///   p̂⁺ = p̂ + v̂ dt + ½ a dt²,  v̂⁺ = v̂ + a dt,  R̂⁺ = R̂ Exp(w dt),  d̂_i⁺ = d̂_i,  b̂⁺ = b̂
+/// and P⁺ = F P Fᵀ + Q with F its exact Jacobian in the error coordinates (predictionJacobian).
+/// Update of foot i in contact: the leg kinematics measure s_i = Rᵀ (d_i − p) (base frame) with
+/// covariance R_s = J Σ_enc Jᵀ + R_0 (encoder noise through the kinematics Jacobian J = ∂s/∂q_enc);
+///   H = [−R̂ᵀ, 0, R̂ᵀ [d̂_i − p̂]×, …, R̂ᵀ (foot i), …, 0, 0]
+/// gated by the Mahalanobis distance of the innovation (chi-square, 3 DoF) against foot slip.
+#include <array>
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Cholesky>
+
+#include "spwbc/estimation/status.hpp"
+#include "spwbc/hardware/robot_interface.hpp"
+#include "spwbc/spatial/so3.hpp"
+
+namespace spwbc::estimation {
+
+/// Right Jacobian of SO(3): Exp(φ + δ) ≈ Exp(φ) Exp(Jr(φ) δ).
+///   Jr(φ) = I − (1 − cos t)/t² [φ]× + (t − sin t)/t³ [φ]×²,  t = |φ|.
+inline Matrix3 rightJacobian3(const Vector3& phi) {
+  const Scalar t2 = phi.squaredNorm();
+  Scalar a, b;
+  if (t2 < 1e-8) {
+    a = 0.5 - t2 / 24.0;
+    b = 1.0 / 6.0 - t2 / 120.0;
+  } else {
+    const Scalar t = std::sqrt(t2);
+    a = (1.0 - std::cos(t)) / t2;
+    b = (t - std::sin(t)) / (t2 * t);
+  }
+  return Matrix3::Identity() - a * skew(phi) + b * skewSquare(phi, phi);
+}
+
+/// Noise model and tuning. Densities are continuous-time (per √Hz); a sensor sampled at 1/dt with
+/// per-sample standard deviation σ has density σ √dt.
+struct EkfSettings {
+  Vector3 gravity = Vector3(0, 0, -9.81);  ///< g, world [m/s²]
+  Scalar acc_noise = 2e-3;       ///< accelerometer white noise [m/s²/√Hz]
+  Scalar gyro_noise = 3e-4;      ///< gyro white noise [rad/s/√Hz]
+  Scalar acc_bias_walk = 1e-4;   ///< accelerometer bias random walk [m/s³/√Hz]
+  Scalar gyro_bias_walk = 1e-5;  ///< gyro bias random walk [rad/s²/√Hz]
+  /// Random walk of a foot in contact, base-frame axes [m/√Hz] (Bloesch's w_p: small slip and
+  /// rolling of the sole; larger values trust the kinematics less between touchdowns).
+  Vector3 foot_noise = Vector3::Constant(2e-3);
+  Scalar kinematics_noise = 1.5e-3;  ///< R_0: kinematic model error of s (sole centre vs contact point) [m]
+  Scalar mahalanobis_gate = 16.27;   ///< chi-square(3) at 99.9 %: innovations beyond it are rejected
+  Scalar slip_inflation = 1e-4;      ///< added to the foot's covariance on each rejection [m²]
+  int max_rejections = 20;           ///< consecutive rejections of a foot before it is re-anchored
+  Scalar max_dt = 0.05;              ///< longest prediction step [s] (skipped ticks accumulate up to it)
+  Scalar max_variance = 1e6;         ///< a covariance diagonal beyond it (or non-finite) is divergence
+  Scalar max_speed = 100.0;          ///< |v̂| beyond it [m/s] is divergence
+  // Initial standard deviations (initialize(), and the reset after a divergence).
+  Scalar init_position = 1e-3, init_velocity = 0.1, init_orientation = 0.02, init_yaw = 0.02;
+  Scalar init_acc_bias = 0.05, init_gyro_bias = 0.01;
+};
+
+/// Index layout of the error state.
+template <int NF>
+struct EkfLayout {
+  static constexpr int P = 0, V = 3, TH = 6, D = 9, BA = 9 + 3 * NF, BG = 12 + 3 * NF, N = 15 + 3 * NF;
+  static constexpr int d(int i) { return D + 3 * i; }
+};
+
+/// Nominal state of the filter.
+template <int NF>
+struct EkfState {
+  Vector3 p = Vector3::Zero(), v = Vector3::Zero();
+  Matrix3 R = Matrix3::Identity();
+  std::array<Vector3, std::size_t(NF)> d{};
+  Vector3 ba = Vector3::Zero(), bg = Vector3::Zero();
+
+  bool allFinite() const {
+    bool ok = p.allFinite() && v.allFinite() && R.allFinite() && ba.allFinite() && bg.allFinite();
+    for (const Vector3& x : d) ok = ok && x.allFinite();
+    return ok;
+  }
+};
+
+/// x ⊞ δx (error-state injection): p + δp, v + δv, Exp(δθ) R, d + δd, b + δb.
+template <int NF>
+EkfState<NF> retract(const EkfState<NF>& x, const Vec<EkfLayout<NF>::N>& dx) {
+  using L = EkfLayout<NF>;
+  EkfState<NF> y = x;
+  y.p += dx.template segment<3>(L::P);
+  y.v += dx.template segment<3>(L::V);
+  y.R = exp3(dx.template segment<3>(L::TH)) * x.R;
+  for (int i = 0; i < NF; ++i) y.d[std::size_t(i)] += dx.template segment<3>(L::d(i));
+  y.ba += dx.template segment<3>(L::BA);
+  y.bg += dx.template segment<3>(L::BG);
+  return y;
+}
+
+/// y ⊟ x: the error state δx with retract(x, δx) = y.
+template <int NF>
+Vec<EkfLayout<NF>::N> difference(const EkfState<NF>& x, const EkfState<NF>& y) {
+  using L = EkfLayout<NF>;
+  Vec<L::N> dx;
+  dx.template segment<3>(L::P) = y.p - x.p;
+  dx.template segment<3>(L::V) = y.v - x.v;
+  dx.template segment<3>(L::TH) = log3(y.R * x.R.transpose());
+  for (int i = 0; i < NF; ++i) dx.template segment<3>(L::d(i)) = y.d[std::size_t(i)] - x.d[std::size_t(i)];
+  dx.template segment<3>(L::BA) = y.ba - x.ba;
+  dx.template segment<3>(L::BG) = y.bg - x.bg;
+  return dx;
+}
+
+/// The nonlinear discrete prediction model (file comment): x⁺ = f(x, f̃, ω̃, dt).
+template <int NF>
+EkfState<NF> predictState(const EkfState<NF>& x, const Vector3& acc, const Vector3& gyro, Scalar dt,
+                          const Vector3& gravity) {
+  EkfState<NF> y = x;
+  const Vector3 a = x.R * (acc - x.ba) + gravity;
+  y.p = x.p + x.v * dt + 0.5 * dt * dt * a;
+  y.v = x.v + a * dt;
+  y.R = x.R * exp3((gyro - x.bg) * dt);
+  return y;
+}
+
+/// The nonlinear measurement model of foot i: s_i = Rᵀ (d_i − p), base frame.
+template <int NF>
+Vector3 measureFoot(const EkfState<NF>& x, int i) {
+  return x.R.transpose() * (x.d[std::size_t(i)] - x.p);
+}
+
+/// Measurement covariance of a kinematic foot position: J Σ Jᵀ + σ_0² I with Σ = diag(σ_enc²)
+/// (J = ∂s/∂q_enc, 3 × NJ, from estimation/foot_kinematics.hpp).
+template <int NJ>
+Matrix3 kinematicsCovariance(const Mat<3, NJ>& J, const Vec<NJ>& encoder_sigma, Scalar sigma0) {
+  const Mat<3, NJ> JS = J * encoder_sigma.asDiagonal();
+  Matrix3 Rs = JS * JS.transpose();
+  Rs.diagonal().array() += sigma0 * sigma0;
+  return Rs;
+}
+
+/// The EKF of Bloesch et al. 2013 with NF feet (point contacts at the sole centres).
+///
+///   BloeschEkf<2> ekf;  ekf.initialize(p0, R0);
+///   every tick:  ekf.predict(reading.imu, dt);
+///                for each foot i:  ekf.update(i, contact[i], s_i, J_i, encoder_sigma);
+///                ekf.writeBase(q, v);   // the free-flyer segments for the controllers
+template <int NF>
+class BloeschEkf {
+ public:
+  using Layout = EkfLayout<NF>;
+  using State = EkfState<NF>;
+  static constexpr int kNumFeet = NF;
+  static constexpr int N = Layout::N;
+  using Cov = Mat<N, N>;
+
+  explicit BloeschEkf(const EkfSettings& settings = {}) : settings_(settings) {}
+
+  EkfSettings& settings() { return settings_; }
+  const EkfSettings& settings() const { return settings_; }
+
+  /// Starts the filter at base position p, orientation R (world ← base), velocity v, biases; the
+  /// covariance from the settings' initial deviations. Every foot is re-anchored at its first
+  /// contact. Returns InvalidInput (and stays uninitialised) on non-finite input.
+  EstimatorStatus initialize(const Vector3& p, const Matrix3& R, const Vector3& v = Vector3::Zero(),
+                             const Vector3& acc_bias = Vector3::Zero(), const Vector3& gyro_bias = Vector3::Zero()) {
+    State x;
+    x.p = p;
+    x.v = v;
+    x.R = R;
+    x.ba = acc_bias;
+    x.bg = gyro_bias;
+    for (Vector3& di : x.d) di = p;
+    if (!x.allFinite()) return EstimatorStatus::InvalidInput;
+    x_ = x;
+    good_ = x;
+    resetCovariance();
+    initialized_ = true;
+    pending_dt_ = 0;
+    omega_ = Vector3::Zero();
+    for (int i = 0; i < NF; ++i) foot_[std::size_t(i)] = FootInfo{};
+    return EstimatorStatus::Ok;
+  }
+
+  /// IMU prediction over dt (the reading's gyro and specific force, base frame). Non-finite IMU
+  /// data or dt: InvalidInput, state kept; a finite dt of a skipped tick is added to the next
+  /// prediction (up to max_dt), so a dropout does not lose time.
+  EstimatorStatus predict(const hardware::ImuReading& imu, Scalar dt) {
+    if (!initialized_) return EstimatorStatus::NotInitialized;
+    const bool dt_ok = std::isfinite(dt) && dt > 0;
+    if (!imu.acc.allFinite() || !imu.gyro.allFinite() || !dt_ok) {
+      if (dt_ok) pending_dt_ = std::min(pending_dt_ + dt, settings_.max_dt);
+      return EstimatorStatus::InvalidInput;
+    }
+    const Scalar h = std::min(dt + pending_dt_, settings_.max_dt);
+    pending_dt_ = 0;
+    const Cov F = predictionJacobian(imu.acc, imu.gyro, h);
+    x_ = predictState(x_, imu.acc, imu.gyro, h, settings_.gravity);
+    omega_ = imu.gyro - x_.bg;
+    P_ = F * P_ * F.transpose();
+    addProcessNoise(h);
+    return checkDivergence();
+  }
+
+  /// Fuses the kinematic measurement s (base-to-sole-centre vector, base frame) of foot i with
+  /// covariance Rs. contact = false: NoContact (the foot is re-anchored at its next contact).
+  EstimatorStatus update(int i, bool contact, const Vector3& s, const Matrix3& Rs) {
+    if (!initialized_) return EstimatorStatus::NotInitialized;
+    if (i < 0 || i >= NF || !s.allFinite() || !Rs.allFinite()) return EstimatorStatus::InvalidInput;
+    FootInfo& fi = foot_[std::size_t(i)];
+    if (!contact) {
+      fi.anchored = false;
+      fi.rejections = 0;
+      return fi.status = EstimatorStatus::NoContact;
+    }
+    if (!fi.anchored || fi.rejections >= settings_.max_rejections) {
+      anchor(i, s, Rs);
+      return fi.status = EstimatorStatus::Anchored;
+    }
+    // Innovation y = s − ŝ and its covariance S = H P Hᵀ + R_s.
+    const Mat<3, N> H = measurementJacobian(i);
+    const Mat<N, 3> PHt = P_ * H.transpose();
+    Matrix3 S = H * PHt + Rs;
+    S = 0.5 * (S + S.transpose()).eval();
+    const Vector3 y = s - measureFoot(x_, i);
+    const Eigen::LLT<Matrix3> llt(S);
+    if (llt.info() != Eigen::Success) return fi.status = EstimatorStatus::InvalidInput;
+    const Vector3 Siy = llt.solve(y);
+    fi.innovation = y;
+    fi.mahalanobis2 = y.dot(Siy);
+    if (!(fi.mahalanobis2 <= settings_.mahalanobis_gate)) {  // slip (or a bad reading): not fused
+      ++fi.rejections;
+      P_.template block<3, 3>(Layout::d(i), Layout::d(i)).diagonal().array() += settings_.slip_inflation;
+      return fi.status = EstimatorStatus::RejectedOutlier;
+    }
+    fi.rejections = 0;
+    // K = P Hᵀ S⁻¹, δx = K y, P ← P − K H P (symmetrised).
+    const Mat<N, 3> K = llt.solve(PHt.transpose()).transpose();
+    x_ = retract(x_, Vec<N>(K * y));
+    P_.noalias() -= K * PHt.transpose();
+    P_ = 0.5 * (P_ + P_.transpose()).eval();
+    const EstimatorStatus st = checkDivergence();
+    return fi.status = st;
+  }
+
+  /// As above with R_s = J Σ_enc Jᵀ + R_0 (J = ∂s/∂q_enc, σ_enc per encoder).
+  template <int NJ>
+  EstimatorStatus update(int i, bool contact, const Vector3& s, const Mat<3, NJ>& J, const Vec<NJ>& encoder_sigma) {
+    return update(i, contact, s, kinematicsCovariance(J, encoder_sigma, settings_.kinematics_noise));
+  }
+
+  /// F = ∂(δx⁺)/∂(δx) of predictState at the current state (the exact first-order Jacobian):
+  ///   F_pv = I dt, F_pθ = −½ dt² [R̂u]×, F_pba = −½ dt² R̂, F_vθ = −dt [R̂u]×, F_vba = −dt R̂,
+  ///   F_θbg = −dt R̂⁺ Jr(w dt)   (u = f̃ − b̂_a, w = ω̃ − b̂_g, R̂⁺ = R̂ Exp(w dt)).
+  Cov predictionJacobian(const Vector3& acc, const Vector3& gyro, Scalar dt) const {
+    using L = Layout;
+    const Vector3 Ru = x_.R * (acc - x_.ba);
+    const Vector3 phi = (gyro - x_.bg) * dt;
+    const Matrix3 Rn = x_.R * exp3(phi);
+    const Matrix3 S = skew(Ru);
+    Cov F = Cov::Identity();
+    F.template block<3, 3>(L::P, L::V).diagonal().setConstant(dt);
+    F.template block<3, 3>(L::P, L::TH) = -0.5 * dt * dt * S;
+    F.template block<3, 3>(L::P, L::BA) = -0.5 * dt * dt * x_.R;
+    F.template block<3, 3>(L::V, L::TH) = -dt * S;
+    F.template block<3, 3>(L::V, L::BA) = -dt * x_.R;
+    F.template block<3, 3>(L::TH, L::BG) = -dt * Rn * rightJacobian3(phi);
+    return F;
+  }
+
+  /// H = ∂s_i/∂δx at the current state: −R̂ᵀ (p), R̂ᵀ [d̂_i − p̂]× (θ), R̂ᵀ (d_i).
+  Mat<3, N> measurementJacobian(int i) const {
+    using L = Layout;
+    Mat<3, N> H = Mat<3, N>::Zero();
+    const Matrix3 Rt = x_.R.transpose();
+    H.template block<3, 3>(0, L::P) = -Rt;
+    H.template block<3, 3>(0, L::TH) = Rt * skew(x_.d[std::size_t(i)] - x_.p);
+    H.template block<3, 3>(0, L::d(i)) = Rt;
+    return H;
+  }
+
+  // --- Results --------------------------------------------------------------------------------
+  bool initialized() const { return initialized_; }
+  const State& state() const { return x_; }
+  const Cov& covariance() const { return P_; }
+  const Vector3& position() const { return x_.p; }   ///< base origin, world
+  const Vector3& velocity() const { return x_.v; }   ///< base origin velocity, world
+  const Matrix3& rotation() const { return x_.R; }   ///< world ← base
+  Quaternion quaternion() const { return Quaternion(x_.R).normalized(); }
+  const Vector3& angularVelocity() const { return omega_; }  ///< ω̃ − b̂_g of the last prediction, base frame
+  const Vector3& footPosition(int i) const { return x_.d[std::size_t(i)]; }
+  EstimatorStatus footStatus(int i) const { return foot_[std::size_t(i)].status; }
+  const Vector3& innovation(int i) const { return foot_[std::size_t(i)].innovation; }
+  Scalar mahalanobis2(int i) const { return foot_[std::size_t(i)].mahalanobis2; }
+
+  /// The free-flyer segments of a spwbc configuration / velocity (docs/conventions.md):
+  /// q[0:7] = [p; quaternion x y z w], v[0:6] = [ω_body; v_body = R̂ᵀ v̂].
+  template <int NQ, int NV>
+  void writeBase(Vec<NQ>& q, Vec<NV>& v) const {
+    static_assert(NQ >= 7 && NV >= 6, "floating-base configuration expected");
+    q.template head<3>() = x_.p;
+    q.template segment<4>(3) = quaternion().coeffs();
+    v.template head<3>() = omega_;
+    v.template segment<3>(3) = x_.R.transpose() * x_.v;
+  }
+
+ private:
+  struct FootInfo {
+    bool anchored = false;
+    int rejections = 0;
+    EstimatorStatus status = EstimatorStatus::NoContact;
+    Vector3 innovation = Vector3::Zero();
+    Scalar mahalanobis2 = 0;
+  };
+
+  void resetCovariance() {
+    using L = Layout;
+    const EkfSettings& s = settings_;
+    P_.setZero();
+    auto diag = [&](int k, const Vector3& sd) { P_.template block<3, 3>(k, k).diagonal() = sd.cwiseAbs2(); };
+    diag(L::P, Vector3::Constant(s.init_position));
+    diag(L::V, Vector3::Constant(s.init_velocity));
+    diag(L::TH, Vector3(s.init_orientation, s.init_orientation, s.init_yaw));
+    for (int i = 0; i < NF; ++i) diag(L::d(i), Vector3::Constant(s.init_position));
+    diag(L::BA, Vector3::Constant(s.init_acc_bias));
+    diag(L::BG, Vector3::Constant(s.init_gyro_bias));
+  }
+
+  /// Q over dt: Q_pp = σ_a² dt³/3, Q_pv = σ_a² dt²/2, Q_vv = σ_a² dt, Q_θθ = σ_g² dt,
+  /// Q_dd = R̂ diag(σ_d²) R̂ᵀ dt (feet in contact), Q_b = σ_b² dt.
+  void addProcessNoise(Scalar dt) {
+    using L = Layout;
+    const EkfSettings& s = settings_;
+    const Scalar qa = s.acc_noise * s.acc_noise;
+    P_.template block<3, 3>(L::P, L::P).diagonal().array() += qa * dt * dt * dt / 3;
+    P_.template block<3, 3>(L::P, L::V).diagonal().array() += qa * dt * dt / 2;
+    P_.template block<3, 3>(L::V, L::P).diagonal().array() += qa * dt * dt / 2;
+    P_.template block<3, 3>(L::V, L::V).diagonal().array() += qa * dt;
+    P_.template block<3, 3>(L::TH, L::TH).diagonal().array() += s.gyro_noise * s.gyro_noise * dt;
+    const Matrix3 Qd = x_.R * s.foot_noise.cwiseAbs2().asDiagonal() * x_.R.transpose() * dt;
+    for (int i = 0; i < NF; ++i)
+      if (foot_[std::size_t(i)].anchored) P_.template block<3, 3>(L::d(i), L::d(i)) += Qd;
+    P_.template block<3, 3>(L::BA, L::BA).diagonal().array() += s.acc_bias_walk * s.acc_bias_walk * dt;
+    P_.template block<3, 3>(L::BG, L::BG).diagonal().array() += s.gyro_bias_walk * s.gyro_bias_walk * dt;
+  }
+
+  /// Touchdown: d_i = p + R s (state augmentation). δd_i = δp − [R̂s]× δθ + R̂ δs, so the foot's
+  /// rows become T P with T = [I, 0, −[R̂s]×, 0…] and its block T P Tᵀ + R̂ R_s R̂ᵀ.
+  void anchor(int i, const Vector3& s, const Matrix3& Rs) {
+    using L = Layout;
+    const int k = L::d(i);
+    const Vector3 Rsv = x_.R * s;
+    x_.d[std::size_t(i)] = x_.p + Rsv;
+    P_.template middleRows<3>(k).setZero();
+    P_.template middleCols<3>(k).setZero();
+    Mat<3, N> TP = P_.template middleRows<3>(L::P);
+    TP.noalias() -= skew(Rsv) * P_.template middleRows<3>(L::TH);
+    const Matrix3 Tblock = TP.template middleCols<3>(L::P) - TP.template middleCols<3>(L::TH) * skew(Rsv).transpose();
+    P_.template middleRows<3>(k) = TP;
+    P_.template middleCols<3>(k) = TP.transpose();
+    P_.template block<3, 3>(k, k) = Tblock + x_.R * Rs * x_.R.transpose();
+    FootInfo& fi = foot_[std::size_t(i)];
+    fi.anchored = true;
+    fi.rejections = 0;
+    fi.innovation.setZero();
+    fi.mahalanobis2 = 0;
+  }
+
+  /// Non-finite or exploding state / covariance: back to the last good state, the initial
+  /// covariance, every foot re-anchored at its next contact.
+  EstimatorStatus checkDivergence() {
+    const auto d = P_.diagonal();
+    const bool ok = x_.allFinite() && P_.allFinite() && (d.array() >= 0).all() &&
+                    d.maxCoeff() <= settings_.max_variance && x_.v.norm() <= settings_.max_speed;
+    if (ok) {
+      good_ = x_;
+      return EstimatorStatus::Ok;
+    }
+    x_ = good_;
+    resetCovariance();
+    omega_.setZero();
+    for (FootInfo& fi : foot_) fi.anchored = false;
+    return EstimatorStatus::Diverged;
+  }
+
+  EkfSettings settings_;
+  State x_{}, good_{};
+  Cov P_ = Cov::Identity();
+  Vector3 omega_ = Vector3::Zero();
+  Scalar pending_dt_ = 0;
+  bool initialized_ = false;
+  std::array<FootInfo, std::size_t(NF)> foot_{};
+};
+
+}  // namespace spwbc::estimation

@@ -415,5 +415,15 @@ TEST(EstimationStatus, UninitialisedAndBadArguments) {
   EXPECT_TRUE(v.head<6>().isZero());
 }
 
+TEST(EstimationContact, HysteresisAndDebounce) {
+  ContactDetector<2> c;  // on 60 N, off 30 N, 10 ticks
+  for (int k = 0; k < 9; ++k) EXPECT_FALSE(c.update({100.0, 0.0})[0]);
+  EXPECT_TRUE(c.update({100.0, 0.0})[0]);   // 10th tick above `on`
+  EXPECT_FALSE(c.contact[1]);
+  EXPECT_TRUE(c.update({40.0, 0.0})[0]);    // between off and on: stays in contact
+  EXPECT_FALSE(c.update({kNaN, 0.0})[0]);   // non-finite: no force
+  EXPECT_FALSE(c.update({100.0, 0.0})[0]);  // debounce again
+}
+
 }  // namespace
 }  // namespace spwbc::estimation

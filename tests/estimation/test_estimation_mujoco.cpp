@@ -29,7 +29,8 @@ constexpr Scalar kDeg = 180.0 / 3.14159265358979323846;
 struct MujocoErrors {
   Scalar v_rmse = 0, tilt_rmse = 0, z_rmse = 0, v_max = 0, tilt_max = 0, z_max = 0;
   Scalar xy_drift = 0, yaw_drift = 0;
-  int rejected = 0, not_ok = 0;
+  Scalar sole_motion = 0;  // largest displacement of a true sole centre from its start [m]
+  int rejected = 0, not_ok = 0, no_contact = 0;
   bool fell = false;
 };
 
@@ -72,6 +73,8 @@ MujocoErrors runStandingWithPushes(sim::ImuModel imu_model, const std::string& c
   es.acc_noise = so.acc.sigma * std::sqrt(dt);
   es.gyro_noise = so.gyro.sigma * std::sqrt(dt);
   BloeschEkf<2> ekf(es);
+  ContactDetector<2> contacts;
+  contacts.reset(true);  // standing on both feet at t = 0
   const Vec<12> enc_sigma = Vec<12>::Constant(so.encoderSigma());
   Vector3 sole = Vector3::Zero();
   for (const auto& x : robots::bipedGeometry().foot_vertices) sole += 0.25 * x;
@@ -96,7 +99,14 @@ MujocoErrors runStandingWithPushes(sim::ImuModel imu_model, const std::string& c
   const long push1 = long(std::lround(2.0 / dt)), push2 = long(std::lround(4.0 / dt));
   MujocoErrors e;
   int samples = 0;
-  std::vector<std::array<float, 16>> log;
+  std::vector<std::array<float, 18>> log;
+  static robots::BipedData data_true;
+  Vec<39> q_true;
+  Vec<34> v_true;
+  std::array<Vector3, 2> sole0;
+  robot.trueState(q_true, v_true);
+  forwardKinematics(model, data_true, q_true);
+  for (int i = 0; i < 2; ++i) sole0[std::size_t(i)] = data_true.oMi[std::size_t(feet[std::size_t(i)])].actPoint(sole);
   log.reserve(std::size_t(n));
   for (long k = 0; k < n; ++k) {
     // --- controller on the ground truth
@@ -125,10 +135,16 @@ MujocoErrors runStandingWithPushes(sim::ImuModel imu_model, const std::string& c
     std::array<Vector3, 2> s;
     std::array<Mat<3, 12>, 2> J;
     if (footKinematics(model, data, loops, ld, qe, feet, points, kd, s, J) != EstimatorStatus::Ok) ++e.not_ok;
+    // Contact from the controller's contact wrenches of this tick (normal force, world z): a foot
+    // that the push unloads (the right one lifts after the coronal push) is not used, and is
+    // re-anchored after it lands.
+    const auto& contact = contacts.update({out.wrench[0][5], out.wrench[1][5]});
     for (int i = 0; i < 2; ++i) {
-      const EstimatorStatus st = ekf.update(i, true, s[std::size_t(i)], J[std::size_t(i)], enc_sigma);
+      const EstimatorStatus st = ekf.update(i, contact[std::size_t(i)], s[std::size_t(i)], J[std::size_t(i)], enc_sigma);
+      e.no_contact += st == EstimatorStatus::NoContact;
       e.rejected += st == EstimatorStatus::RejectedOutlier;
-      e.not_ok += st != EstimatorStatus::Ok && st != EstimatorStatus::Anchored && st != EstimatorStatus::RejectedOutlier;
+      e.not_ok += st != EstimatorStatus::Ok && st != EstimatorStatus::Anchored &&
+                  st != EstimatorStatus::RejectedOutlier && st != EstimatorStatus::NoContact;
     }
     ekf.writeBase(qe, ve);
 
@@ -162,7 +178,15 @@ MujocoErrors runStandingWithPushes(sim::ImuModel imu_model, const std::string& c
                    float(ekf.velocity().y()), float(ekf.velocity().z()), float(roll), float(pitch), float(roll_e),
                    float(pitch_e), float(g.base_pose[2]), float(ekf.position().z()),
                    float((ekf.position() - g.base_pose.head<3>()).head<2>().norm()),
-                   float(std::atan2(dR(1, 0), dR(0, 0))), float(ekf.mahalanobis2(0))});
+                   float(std::atan2(dR(1, 0), dR(0, 0))), float(ekf.mahalanobis2(0)), 0.f, 0.f});
+    // How far the true sole centres moved (the filter assumes they stay put while in contact).
+    robot.trueState(q_true, v_true);
+    forwardKinematics(model, data_true, q_true);
+    for (int i = 0; i < 2; ++i) {
+      const Scalar m = (data_true.oMi[std::size_t(feet[std::size_t(i)])].actPoint(sole) - sole0[std::size_t(i)]).norm();
+      log.back()[16 + std::size_t(i)] = float(m);
+      e.sole_motion = std::max(e.sole_motion, m);
+    }
   }
   e.v_rmse = std::sqrt(e.v_rmse / samples);
   e.tilt_rmse = std::sqrt(e.tilt_rmse / samples);
@@ -176,7 +200,7 @@ MujocoErrors runStandingWithPushes(sim::ImuModel imu_model, const std::string& c
   }
   if (FILE* f = std::fopen(csv.c_str(), "w")) {
     std::fprintf(f, "t,vx,vy,vz,vx_est,vy_est,vz_est,roll,pitch,roll_est,pitch_est,z,z_est,xy_drift,yaw_drift,"
-                    "mahalanobis2_l\n");
+                    "mahalanobis2_l,sole_motion_l,sole_motion_r\n");
     for (const auto& row : log) {
       for (std::size_t c = 0; c < row.size(); ++c) std::fprintf(f, c ? ",%.7g" : "%.4f", double(row[c]));
       std::fprintf(f, "\n");
@@ -184,32 +208,38 @@ MujocoErrors runStandingWithPushes(sim::ImuModel imu_model, const std::string& c
     std::fclose(f);
   }
   std::printf("[ %-13s] v RMSE %.4f m/s (max %.4f), roll/pitch RMSE %.3f deg (max %.3f), z RMSE %.2f mm (max %.2f), "
-              "xy drift %.2f mm, yaw drift %.3f deg after %.0f s; %d rejected foot updates; csv %s\n",
+              "xy drift %.2f mm, yaw drift %.3f deg after %.0f s; %d rejected foot updates, %d without contact; true sole centres "
+              "moved up to %.1f mm; csv %s\n",
               imu_model == sim::ImuModel::Integrated ? "integrated" : "instantaneous", e.v_rmse, e.v_max,
               e.tilt_rmse * kDeg, e.tilt_max * kDeg, e.z_rmse * 1e3, e.z_max * 1e3, e.xy_drift * 1e3,
-              e.yaw_drift * kDeg, T, e.rejected, csv.c_str());
+              e.yaw_drift * kDeg, T, e.rejected, e.no_contact, e.sole_motion * 1e3, csv.c_str());
   return e;
 }
 
-// The bounds: base velocity RMSE ≤ 0.05 m/s, roll / pitch RMSE ≤ 0.5 deg, height RMSE ≤ 1 cm.
-TEST(EstimationMujoco, StandingWithPushesIntegratedImu) {
-  const MujocoErrors e =
-      runStandingWithPushes(sim::ImuModel::Integrated, std::string(SPWBC_BINARY_DIR) + "/estimation_mujoco_integrated.csv");
+// Targets: base velocity RMSE ≤ 0.05 m/s, roll / pitch RMSE ≤ 0.5 deg, height RMSE ≤ 1 cm. Measured
+// (6 s, two 10 N·s pushes; Release, seed 1): integrated IMU v 0.0037 m/s, roll/pitch 0.13 deg, z
+// 2.0 mm, yaw drift 0.17 deg; instantaneous IMU v 0.0041 m/s, 0.12 deg, 1.9 mm. The bounds below
+// sit at 3-5x of these. The right foot lifts for ~0.2 s after the coronal push (188 foot updates
+// without contact): with the contact flag forced on instead, the yaw drifted by 11 deg.
+void expectWithinBounds(const MujocoErrors& e) {
   ASSERT_FALSE(e.fell);
   EXPECT_EQ(e.not_ok, 0);
-  EXPECT_LT(e.v_rmse, 0.05);
+  EXPECT_GT(e.no_contact, 50);
+  EXPECT_LT(e.v_rmse, 0.02);
   EXPECT_LT(e.tilt_rmse * kDeg, 0.5);
   EXPECT_LT(e.z_rmse, 0.01);
+  EXPECT_LT(e.yaw_drift * kDeg, 1.0);  // unobservable: drifts with the gyro-bias error only
+  EXPECT_LT(e.xy_drift, 0.01);         // unobservable
+}
+
+TEST(EstimationMujoco, StandingWithPushesIntegratedImu) {
+  expectWithinBounds(
+      runStandingWithPushes(sim::ImuModel::Integrated, std::string(SPWBC_BINARY_DIR) + "/estimation_mujoco_integrated.csv"));
 }
 
 TEST(EstimationMujoco, StandingWithPushesInstantaneousImu) {
-  const MujocoErrors e = runStandingWithPushes(sim::ImuModel::Instantaneous,
-                                               std::string(SPWBC_BINARY_DIR) + "/estimation_mujoco_instantaneous.csv");
-  ASSERT_FALSE(e.fell);
-  EXPECT_EQ(e.not_ok, 0);
-  EXPECT_LT(e.v_rmse, 0.05);
-  EXPECT_LT(e.tilt_rmse * kDeg, 0.5);
-  EXPECT_LT(e.z_rmse, 0.01);
+  expectWithinBounds(runStandingWithPushes(sim::ImuModel::Instantaneous,
+                                           std::string(SPWBC_BINARY_DIR) + "/estimation_mujoco_instantaneous.csv"));
 }
 
 }  // namespace

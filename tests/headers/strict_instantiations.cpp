@@ -9,6 +9,7 @@
 #include "spwbc/spatial.hpp"
 #include "spwbc/robots/biped_stance.hpp"
 #include "spwbc/robots/biped_wbc.hpp"
+#include "spwbc/estimation/estimation.hpp"
 
 namespace {
 using namespace spwbc;
@@ -45,6 +46,27 @@ using namespace spwbc;
   pb.solve(kin, wbc::WbcReferences{}, wbc::WbcSettings{}, -lim, lim, 0.6);
   return pb.tau.sum();
 }
+[[maybe_unused]] double instantiateEstimation() {
+  static const auto model = robots::makeBipedModel();
+  static const auto lm = robots::makeBipedLoopModel(model);
+  static robots::BipedData data;
+  static robots::BipedLoopData ld;
+  static estimation::FootKinematicsData<robots::BipedLoops> kd;
+  static estimation::BloeschEkf<2> ekf;
+  Vec<39> q = robots::bipedStandingConfiguration();
+  Vec<34> v = Vec<34>::Zero();
+  const std::array<Vector3, 2> sole{Vector3(0.03, 0, -0.06), Vector3(0.03, 0, -0.06)};
+  std::array<Vector3, 2> s{};
+  std::array<Mat<3, 12>, 2> J{};
+  estimation::footKinematics(model, data, lm, ld, q, std::array<int, 2>{6, 16}, sole, kd, s, J);
+  ekf.initialize(q.head<3>(), Matrix3::Identity());
+  ekf.predict(hardware::ImuReading{}, 1e-3);
+  for (int i = 0; i < 2; ++i) ekf.update(i, true, s[std::size_t(i)], J[std::size_t(i)], Vec<12>::Constant(1e-4));
+  ekf.writeBase(q, v);
+  return q.sum() + ekf.covariance().trace();
+}
 }  // namespace
 
-int spwbc_strict_instantiations_marker() { return instantiateDynamics() + instantiateController() > 0 ? 1 : 0; }
+int spwbc_strict_instantiations_marker() {
+  return instantiateDynamics() + instantiateController() + instantiateEstimation() > 0 ? 1 : 0;
+}

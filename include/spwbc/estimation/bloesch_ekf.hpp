@@ -22,6 +22,7 @@
 #include <array>
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include <Eigen/Cholesky>
 
@@ -141,7 +142,7 @@ Vector3 measureFoot(const EkfState<NF>& x, int i) {
 /// Measurement covariance of a kinematic foot position: J Σ Jᵀ + σ_0² I with Σ = diag(σ_enc²)
 /// (J = ∂s/∂q_enc, 3 × NJ, from estimation/foot_kinematics.hpp).
 template <int NJ>
-Matrix3 kinematicsCovariance(const Mat<3, NJ>& J, const Vec<NJ>& encoder_sigma, Scalar sigma0) {
+Matrix3 kinematicsCovariance(const Mat<3, NJ>& J, const std::type_identity_t<Vec<NJ>>& encoder_sigma, Scalar sigma0) {
   const Mat<3, NJ> JS = J * encoder_sigma.asDiagonal();
   Matrix3 Rs = JS * JS.transpose();
   Rs.diagonal().array() += sigma0 * sigma0;
@@ -254,7 +255,8 @@ class BloeschEkf {
 
   /// As above with R_s = J Σ_enc Jᵀ + R_0 (J = ∂s/∂q_enc, σ_enc per encoder).
   template <int NJ>
-  EstimatorStatus update(int i, bool contact, const Vector3& s, const Mat<3, NJ>& J, const Vec<NJ>& encoder_sigma) {
+  EstimatorStatus update(int i, bool contact, const Vector3& s, const Mat<3, NJ>& J,
+                         const std::type_identity_t<Vec<NJ>>& encoder_sigma) {
     return update(i, contact, s, kinematicsCovariance(J, encoder_sigma, settings_.kinematics_noise));
   }
 

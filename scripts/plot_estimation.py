@@ -48,7 +48,7 @@ def main():
     ax[3].plot(t, [abs(a - b) for a, b in zip(d["vz_est"], d["vz"])], "C4", lw=1.0, label="|v_z error|")
     ax[3].set_ylabel("[m/s]")
     ax[4].plot(t, [x * 1e3 for x in d["xy_drift"]], "C5", lw=1.0, label="x-y drift [mm]")
-    ax[4].plot(t, [x * deg * 100 for x in d["yaw_drift"]], "C6", lw=1.0, label="yaw drift [deg / 100]")
+    ax[4].plot(t, [x * deg * 100 for x in d["yaw_drift"]], "C6", lw=1.0, label="yaw drift [0.01 deg]")
     ax[4].set_ylabel("unobservable")
     ax[4].set_xlabel("t [s]")
     for a in ax:

@@ -61,15 +61,17 @@ struct SimSensorOptions {
   }
 };
 
-class SimSensors {
+/// Sensors of one robot's MuJoCo backend (MujocoBackendT<Robot>).
+template <class Backend>
+class SimSensorsT {
  public:
-  static constexpr int kNumActuated = MujocoBackend::kNumActuated;
-  using Reading = hardware::RobotReading;
+  static constexpr int kNumActuated = Backend::kNumActuated;
+  using Reading = typename Backend::Reading;
 
-  explicit SimSensors(const SimSensorOptions& o = {}) : opt_(o) {}
+  explicit SimSensorsT(const SimSensorOptions& o = {}) : opt_(o) {}
 
   /// Back to the initial biases and the current base state of `robot` (call after a backend reset).
-  void reset(const MujocoBackend& robot) {
+  void reset(const Backend& robot) {
     rng_.seed(opt_.seed);
     n_.reset();
     gyro_bias_ = opt_.gyro.bias;
@@ -82,7 +84,7 @@ class SimSensors {
 
   /// The sensor reading at the backend's current time (call once per control period, after
   /// step()); true_imu() holds the same IMU without noise, bias and quantisation.
-  Reading read(MujocoBackend& robot) {
+  Reading read(Backend& robot) {
     if (!initialized_) reset(robot);
     const Reading truth = robot.read();
     const Scalar dt = robot.period();
@@ -127,7 +129,7 @@ class SimSensors {
   static Scalar quantise(Scalar x, Scalar q) { return q > 0 ? q * std::round(x / q) : x; }
 
   /// Pelvis orientation (world ← base) and origin velocity (world) from the free joint.
-  static void baseState(const MujocoBackend& robot, Matrix3& R, Vector3& pdot) {
+  static void baseState(const Backend& robot, Matrix3& R, Vector3& pdot) {
     const mjData* d = robot.mjDataPtr();
     const int a = robot.qposAdr(0), dv = robot.dofAdr(0);
     R = Quaternion(d->qpos[a + 3], d->qpos[a + 4], d->qpos[a + 5], d->qpos[a + 6]).normalized().toRotationMatrix();
@@ -144,5 +146,8 @@ class SimSensors {
   hardware::ImuReading true_imu_{};
   bool initialized_ = false;
 };
+
+/// The reference biped's sensors.
+using SimSensors = SimSensorsT<MujocoBackend>;
 
 }  // namespace spwbc::sim

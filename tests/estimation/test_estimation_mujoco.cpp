@@ -8,11 +8,13 @@
 
 #include <mujoco_backend.hpp>
 #include <sim_controllers.hpp>
+#include <sim_robots.hpp>
 #include <sim_sensors.hpp>
 
 #include <spwbc/estimation/estimation.hpp>
 #include <spwbc/hardware/hardware.hpp>
 #include <spwbc/robots/biped_stance.hpp>
+#include <spwbc/wbc/hold_references.hpp>
 
 #include <cstdio>
 #include <string>
@@ -50,18 +52,12 @@ MujocoErrors runStandingWithPushes(sim::ImuModel imu_model, const std::string& c
       if (m->geom_condim[g] >= 3) m->geom_friction[3 * g] = 1.0;
   }
   robot.resetTo(q0, Vec<34>::Zero());
-  auto ctrl = sim::makeRdController(model, loops);
+  const auto params = robots::bipedParameters();
+  auto ctrl = sim::makebipedRD(model, loops, params);
 
   // References: the pelvis held at its start pose, the feet where they start, half the weight each.
-  forwardKinematics(model, data, q0);
-  wbc::WbcReferences ref;
-  ref.phase = wbc::ContactPhase::DS;
-  ref.body.p = q0.head<3>();
-  for (int s = 0; s < 2; ++s) {
-    ref.foot[s].R = data.oMi[std::size_t(robots::BipedBodies::foot[s])].R;
-    ref.foot[s].p = data.oMi[std::size_t(robots::BipedBodies::foot[s])].p;
-    ref.wrench[s] << 0, 0, 0, 0, 0, 0.5 * model.totalMass() * 9.81;
-  }
+  robots::BipedReferences ref = wbc::holdReferences(model, data, params, q0);
+  ref.frame[robots::BipedFrames::pelvis].R = Matrix3::Identity();
 
   // Sensors and estimator. The filter's noise densities follow the sensors' per-sample values.
   sim::SimSensorOptions so;

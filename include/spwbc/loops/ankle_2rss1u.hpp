@@ -38,7 +38,9 @@ struct Ankle2RSS1UGeometry {
   Vector3 foot_attach[2] = {Vector3(-0.05, 0.035, -0.02), Vector3(-0.05, -0.035, -0.02)};  ///< foot frame
   Scalar pitch_limits[2] = {-50 * std::numbers::pi / 180, 30 * std::numbers::pi / 180};
   Scalar roll_limits[2] = {-25 * std::numbers::pi / 180, 25 * std::numbers::pi / 180};
-  Scalar motor_limits[2] = {-1.5, 1.5};
+  Scalar motor_limits[2][2] = {{-1.5, 1.5}, {-1.5, 1.5}};  ///< per motor (A, B): {lower, upper} [rad]
+  Scalar motor_velocity[2] = {20, 20};                      ///< per motor [rad/s]
+  Scalar motor_effort[2] = {60, 60};                        ///< per motor [N·m]
 
   /// Crank tip at motor angle 0 (shank frame).
   Vector3 crankTip0(int i) const { return crank_pivot[i] + crank_length[i] * crank_zero_dir[i]; }
@@ -52,12 +54,34 @@ struct Ankle2RSS1UGeometry {
   }
 };
 
-/// Masses of the ankle's bodies (inertias are simple boxes / slender rods).
+/// Spatial inertias of the ankle's bodies, each about its body-frame origin in body axes (the
+/// user's; addToModel copies them). ankleBoxInertias() gives simple boxes / slender rods.
 struct Ankle2RSS1UInertias {
-  Scalar cross_mass = 0.1, foot_mass = 1.2, crank_mass = 0.05, rod_mass = 0.05;
-  Vector3 foot_com = Vector3(0.03, 0, -0.04);
-  Vector3 foot_inertia = Vector3(0.001, 0.004, 0.0045);
+  Inertia cross;     ///< U-joint cross (pitch body)
+  Inertia foot;      ///< foot (roll body)
+  Inertia crank[2];  ///< motor A / B cranks
+  Inertia rod[2];    ///< rods A / B (rod along -z of its frame)
 };
+
+/// Box / slender-rod inertias for geometry g: the cross a small cube, the foot a box at foot_com,
+/// each crank a thin bar centred halfway along it, each rod a slender rod centred at -L/2.
+inline Ankle2RSS1UInertias ankleBoxInertias(const Ankle2RSS1UGeometry& g, Scalar cross_mass = 0.1,
+                                            Scalar foot_mass = 1.2, const Vector3& foot_com = Vector3(0.03, 0, -0.04),
+                                            const Vector3& foot_inertia = Vector3(0.001, 0.004, 0.0045),
+                                            Scalar crank_mass = 0.05, Scalar rod_mass = 0.05) {
+  auto box = [](Scalar mass, const Vector3& c, const Vector3& I) {
+    return Inertia::FromMassComInertia(mass, c, I.asDiagonal());
+  };
+  Ankle2RSS1UInertias in;
+  in.cross = box(cross_mass, Vector3::Zero(), Vector3::Constant(2e-5));
+  in.foot = box(foot_mass, foot_com, foot_inertia);
+  for (int i = 0; i < 2; ++i) {
+    const Scalar c = g.crank_length[i], L = g.rod_length[i];
+    in.crank[i] = box(crank_mass, 0.5 * c * g.crank_zero_dir[i], Vector3(1e-6, 1.2e-5, 1.2e-5));
+    in.rod[i] = box(rod_mass, Vector3(0, 0, -0.5 * L), Vector3(rod_mass * L * L / 12, rod_mass * L * L / 12, 2e-6));
+  }
+  return in;
+}
 
 template <int Shank, int First>
 struct Ankle2RSS1U {
@@ -88,19 +112,17 @@ struct Ankle2RSS1U {
     return R;  // identity when the rod hangs straight down (the reference biped)
   }
 
-  /// Joint placements, axes, inertias, limits (and names if given) of the ankle's six bodies.
+  /// Joint placements, axes, inertias (the user's, copied), limits (per motor from g) and names
+  /// (if given) of the ankle's six bodies.
   template <class Tree>
-  static void addToModel(Model<Tree>& m, const Ankle2RSS1UGeometry& g, const Ankle2RSS1UInertias& in = {},
+  static void addToModel(Model<Tree>& m, const Ankle2RSS1UGeometry& g, const Ankle2RSS1UInertias& in,
                          const char* const* names = nullptr) {
-    auto box = [](Scalar mass, const Vector3& c, const Vector3& I) {
-      return Inertia::FromMassComInertia(mass, c, I.asDiagonal());
-    };
     m.jointPlacement[pitch] = SE3(Matrix3::Identity(), g.ujoint);
     m.axis[pitch] = Vector3::UnitY();
-    m.inertia[pitch] = box(in.cross_mass, Vector3::Zero(), Vector3::Constant(2e-5));
+    m.inertia[pitch] = in.cross;
     m.jointPlacement[roll] = SE3();
     m.axis[roll] = Vector3::UnitX();
-    m.inertia[roll] = box(in.foot_mass, in.foot_com, in.foot_inertia);
+    m.inertia[roll] = in.foot;
     auto lim = [&](int body, Scalar lo, Scalar hi, Scalar vel, Scalar eff) {
       const int iq = Tree::idx_q[std::size_t(body)], iv = Tree::idx_v[std::size_t(body)];
       m.lowerPositionLimit[iq] = lo;
@@ -111,14 +133,12 @@ struct Ankle2RSS1U {
     lim(pitch, g.pitch_limits[0], g.pitch_limits[1], 15, 0);
     lim(roll, g.roll_limits[0], g.roll_limits[1], 15, 0);
     for (int i = 0; i < 2; ++i) {
-      const Scalar c = g.crank_length[i], L = g.rod_length[i];
       m.jointPlacement[std::size_t(motor[i])] = SE3(Matrix3::Identity(), g.crank_pivot[i]);
       m.axis[std::size_t(motor[i])] = g.crank_axis[i];
-      m.inertia[std::size_t(motor[i])] = box(in.crank_mass, 0.5 * c * g.crank_zero_dir[i], Vector3(1e-6, 1.2e-5, 1.2e-5));
-      m.jointPlacement[std::size_t(rod[i])] = SE3(rodFrame(g, i), c * g.crank_zero_dir[i]);
-      m.inertia[std::size_t(rod[i])] =
-          box(in.rod_mass, Vector3(0, 0, -0.5 * L), Vector3(in.rod_mass * L * L / 12, in.rod_mass * L * L / 12, 2e-6));
-      lim(motor[i], g.motor_limits[0], g.motor_limits[1], 20, 60);
+      m.inertia[std::size_t(motor[i])] = in.crank[i];
+      m.jointPlacement[std::size_t(rod[i])] = SE3(rodFrame(g, i), g.crank_length[i] * g.crank_zero_dir[i]);
+      m.inertia[std::size_t(rod[i])] = in.rod[i];
+      lim(motor[i], g.motor_limits[i][0], g.motor_limits[i][1], g.motor_velocity[i], g.motor_effort[i]);
       const int iq = Tree::idx_q[std::size_t(rod[i])], iv = Tree::idx_v[std::size_t(rod[i])];
       m.lowerPositionLimit.template segment<4>(iq).setConstant(-1.0);
       m.upperPositionLimit.template segment<4>(iq).setConstant(1.0);
@@ -133,6 +153,11 @@ struct Ankle2RSS1U {
       m.names[std::size_t(motor[1])] = names[4];
       m.names[std::size_t(rod[1])] = names[5];
     }
+  }
+  /// The same with ankleBoxInertias(g).
+  template <class Tree>
+  static void addToModel(Model<Tree>& m, const Ankle2RSS1UGeometry& g) {
+    addToModel(m, g, ankleBoxInertias(g));
   }
 
   /// Closure frames of the ankle's two loops, stored as loops `first_loop` (rod A) and
@@ -159,7 +184,8 @@ struct Ankle2RSS1UStandalone {
   using DataT = Data<Tree>;
   static constexpr const char* names[7] = {"shank", "ankle_pitch", "ankle_roll", "motor_a", "rod_a", "motor_b", "rod_b"};
 
-  static ModelT makeModel(const Ankle2RSS1UGeometry& g, const Ankle2RSS1UInertias& in = {}) {
+  static ModelT makeModel(const Ankle2RSS1UGeometry& g) { return makeModel(g, ankleBoxInertias(g)); }
+  static ModelT makeModel(const Ankle2RSS1UGeometry& g, const Ankle2RSS1UInertias& in) {
     ModelT m;
     m.names[0] = names[0];
     m.inertia[0] = Inertia::FromMassComInertia(2.6, Vector3(0, 0, -0.12), Vector3(0.03, 0.03, 0.004).asDiagonal());

@@ -20,39 +20,33 @@
 /// Each rod's far end meets the foot at a spherical closure (3 rows): 4 loops, 12 loop rows; they
 /// are closed by the loops layer (and by MuJoCo <connect> equalities in models/biped.xml). The
 /// geometry is assembled at the neutral configuration (all angles zero, identity quaternions).
+#include "spwbc/loops/ankle_2rss1u.hpp"
 #include "spwbc/model/configuration.hpp"
 #include "spwbc/model/data.hpp"
 
 #include <numbers>
+#include <tuple>
 
 namespace spwbc::robots {
 
-// clang-format off
-using BipedTree = Tree<
-    Link<JointFreeFlyer, -1, Actuation::Unactuated>,                          // 0 pelvis
-    // left leg
-    Link<JointRevolute, 0, Actuation::Actuated>,                              // 1 l_hip_yaw
-    Link<JointRevolute, 1, Actuation::Actuated>,                              // 2 l_hip_roll
-    Link<JointRevolute, 2, Actuation::Actuated>,                              // 3 l_hip_pitch
-    Link<JointRevolute, 3, Actuation::Actuated>,                              // 4 l_knee
-    Link<JointRevolute, 4, Actuation::Passive>,                               // 5 l_ankle_pitch
-    Link<JointRevolute, 5, Actuation::Passive>,                               // 6 l_ankle_roll
-    Link<JointRevolute, 4, Actuation::Actuated, Mechanism::Parallel>,         // 7 l_motor_a
-    Link<JointSpherical, 7, Actuation::Passive, Mechanism::Parallel>,         // 8 l_rod_a
-    Link<JointRevolute, 4, Actuation::Actuated, Mechanism::Parallel>,         // 9 l_motor_b
-    Link<JointSpherical, 9, Actuation::Passive, Mechanism::Parallel>,         // 10 l_rod_b
-    // right leg
-    Link<JointRevolute, 0, Actuation::Actuated>,                              // 11 r_hip_yaw
-    Link<JointRevolute, 11, Actuation::Actuated>,                             // 12 r_hip_roll
-    Link<JointRevolute, 12, Actuation::Actuated>,                             // 13 r_hip_pitch
-    Link<JointRevolute, 13, Actuation::Actuated>,                             // 14 r_knee
-    Link<JointRevolute, 14, Actuation::Passive>,                              // 15 r_ankle_pitch
-    Link<JointRevolute, 15, Actuation::Passive>,                              // 16 r_ankle_roll
-    Link<JointRevolute, 14, Actuation::Actuated, Mechanism::Parallel>,        // 17 r_motor_a
-    Link<JointSpherical, 17, Actuation::Passive, Mechanism::Parallel>,        // 18 r_rod_a
-    Link<JointRevolute, 14, Actuation::Actuated, Mechanism::Parallel>,        // 19 r_motor_b
-    Link<JointSpherical, 19, Actuation::Passive, Mechanism::Parallel>>;       // 20 r_rod_b
-// clang-format on
+/// The 2RSS-1U ankles (loops/ankle_2rss1u.hpp): bodies 5..10 below the left knee (4), 15..20
+/// below the right knee (14).
+using BipedAnkleL = Ankle2RSS1U<4, 5>;
+using BipedAnkleR = Ankle2RSS1U<14, 15>;
+
+namespace detail {
+/// Hip yaw, roll, pitch and the knee (the parallelogram collapsed) below body Pelvis, from First.
+template <int Pelvis, int First>
+using BipedHipKnee = std::tuple<Link<JointRevolute, Pelvis, Actuation::Actuated>,      // hip_yaw
+                                Link<JointRevolute, First, Actuation::Actuated>,       // hip_roll
+                                Link<JointRevolute, First + 1, Actuation::Actuated>,   // hip_pitch
+                                Link<JointRevolute, First + 2, Actuation::Actuated>>;  // knee
+}  // namespace detail
+
+using BipedTree =
+    AppendLinks_t<Tree<Link<JointFreeFlyer, -1, Actuation::Unactuated>>,                      // 0 pelvis
+                  decltype(std::tuple_cat(detail::BipedHipKnee<0, 1>{}, BipedAnkleL::Links{},    // 1..10
+                                          detail::BipedHipKnee<0, 11>{}, BipedAnkleR::Links{}))>;  // 11..20
 
 using BipedModel = Model<BipedTree>;
 using BipedData = Data<BipedTree>;
@@ -70,18 +64,12 @@ struct BipedBodies {
   static constexpr int foot[2] = {6, 16};  ///< the foot is the ankle-roll body
 };
 
-/// Geometry of one 2RSS-1U ankle in its shank (knee-body) and foot frames. Side s = +1 left, -1 right.
-struct AnkleGeometry {
-  Vector3 ujoint;          ///< universal-joint centre in the shank frame
-  Vector3 crank_pivot[2];  ///< motor A / B pivot in the shank frame (axis: shank y)
-  Scalar crank_length[2];  ///< crank lengths; the crank points along -x at motor angle 0
-  Scalar rod_length[2];    ///< rod lengths (A long, B short); rod along -z of its ball-joint frame at q0
-  Vector3 foot_attach[2];  ///< rod end attachment on the foot, foot (ankle-roll) frame
-};
+/// Geometry of one 2RSS-1U ankle in its shank (knee-body) and foot frames: the template's.
+using AnkleGeometry = Ankle2RSS1UGeometry;
 
 /// Parameters of the reference biped that are not in Model: ankle geometry, contact vertices.
 struct BipedGeometry {
-  AnkleGeometry ankle[2];
+  Ankle2RSS1UGeometry ankle[2];  ///< left, right (limits included)
   /// Foot sole vertices in the foot frame (4 per foot, the contact points of eq. 15).
   Vector3 foot_vertices[4];
   Scalar friction = 0.6;  ///< μ of the friction pyramid (Sec. IV-B3)
@@ -111,21 +99,30 @@ struct BipedDimensions {
   static constexpr Scalar attach_x = -0.05, attach_z = -0.02;            ///< on the foot, ankle frame
 };
 
+/// The 2RSS-1U ankle of the reference legs, side 0 left / 1 right (mirrored in y), limits included.
+inline Ankle2RSS1UGeometry referenceAnkleGeometry(int side) {
+  using D = BipedDimensions;
+  const Scalar s = side == 0 ? 1.0 : -1.0;
+  Ankle2RSS1UGeometry a;
+  a.ujoint = Vector3(0, 0, -D::shank);
+  a.crank_pivot[0] = Vector3(0, s * D::motor_y, -D::shank + D::motor_a_height);
+  a.crank_pivot[1] = Vector3(0, -s * D::motor_y, -D::shank + D::motor_b_height);
+  for (int i = 0; i < 2; ++i) {
+    a.crank_axis[i] = Vector3::UnitY();
+    a.crank_zero_dir[i] = -Vector3::UnitX();
+    a.crank_length[i] = D::crank;
+  }
+  a.rod_length[0] = D::motor_a_height - D::attach_z;
+  a.rod_length[1] = D::motor_b_height - D::attach_z;
+  a.foot_attach[0] = Vector3(D::attach_x, s * D::motor_y, D::attach_z);
+  a.foot_attach[1] = Vector3(D::attach_x, -s * D::motor_y, D::attach_z);
+  return a;
+}
+
 inline BipedGeometry bipedGeometry() {
   using D = BipedDimensions;
   BipedGeometry g;
-  for (int side = 0; side < 2; ++side) {
-    const Scalar s = side == 0 ? 1.0 : -1.0;
-    AnkleGeometry& a = g.ankle[side];
-    a.ujoint = Vector3(0, 0, -D::shank);
-    a.crank_pivot[0] = Vector3(0, s * D::motor_y, -D::shank + D::motor_a_height);
-    a.crank_pivot[1] = Vector3(0, -s * D::motor_y, -D::shank + D::motor_b_height);
-    a.crank_length[0] = a.crank_length[1] = D::crank;
-    a.rod_length[0] = D::motor_a_height - D::attach_z;
-    a.rod_length[1] = D::motor_b_height - D::attach_z;
-    a.foot_attach[0] = Vector3(D::attach_x, s * D::motor_y, D::attach_z);
-    a.foot_attach[1] = Vector3(D::attach_x, -s * D::motor_y, D::attach_z);
-  }
+  for (int side = 0; side < 2; ++side) g.ankle[side] = referenceAnkleGeometry(side);
   g.foot_vertices[0] = Vector3(0.14, 0.05, -D::sole);
   g.foot_vertices[1] = Vector3(0.14, -0.05, -D::sole);
   g.foot_vertices[2] = Vector3(-0.08, 0.05, -D::sole);
@@ -151,7 +148,6 @@ inline BipedModel makeBipedModel() {
   const Vector3 X = Vector3::UnitX(), Y = Vector3::UnitY(), Z = Vector3::UnitZ();
   for (int side = 0; side < 2; ++side) {
     const Scalar s = side == 0 ? 1.0 : -1.0;
-    const AnkleGeometry& a = geo.ankle[side];
     auto set = [&](int body, const Vector3& pos, const Vector3& axis, const Inertia& Y_) {
       m.jointPlacement[std::size_t(body)] = SE3(Matrix3::Identity(), pos);
       m.axis[std::size_t(body)] = axis;
@@ -161,15 +157,9 @@ inline BipedModel makeBipedModel() {
     set(B::hip_roll[side], Vector3(0, 0, D::hip_roll_z), X, detail::boxLike(2.0, Vector3(0, 0, -0.02), 0.003, 0.003, 0.003));
     set(B::hip_pitch[side], Vector3(0, 0, D::hip_pitch_z), Y, detail::boxLike(4.5, Vector3(0, 0.0, -0.15), 0.06, 0.06, 0.008));
     set(B::knee[side], Vector3(0, 0, -D::thigh), Y, detail::boxLike(2.6, Vector3(0, 0, -0.12), 0.03, 0.03, 0.004));
-    set(B::ankle_pitch[side], a.ujoint, Y, detail::boxLike(0.1, Vector3::Zero(), 2e-5, 2e-5, 2e-5));
-    set(B::ankle_roll[side], Vector3::Zero(), X, detail::boxLike(1.2, Vector3(0.03, 0, -0.04), 0.001, 0.004, 0.0045));
-    for (int r = 0; r < 2; ++r) {
-      const int motor = r == 0 ? B::motor_a[side] : B::motor_b[side];
-      const int rod = r == 0 ? B::rod_a[side] : B::rod_b[side];
-      const Scalar L = a.rod_length[r], c = a.crank_length[r];
-      set(motor, a.crank_pivot[r], Y, detail::boxLike(0.05, Vector3(-0.5 * c, 0, 0), 1e-6, 1.2e-5, 1.2e-5));
-      set(rod, Vector3(-c, 0, 0), Z, detail::boxLike(0.05, Vector3(0, 0, -0.5 * L), 0.05 * L * L / 12, 0.05 * L * L / 12, 2e-6));
-    }
+    // The ankle: the 2RSS-1U template (placements, axes, box / slender-rod inertias, limits).
+    if (side == 0) BipedAnkleL::addToModel(m, geo.ankle[side], ankleBoxInertias(geo.ankle[side]));
+    else BipedAnkleR::addToModel(m, geo.ankle[side], ankleBoxInertias(geo.ankle[side]));
     // Limits (q index = v index + 1 for the joints after the free-flyer, except the ball joints).
     auto lim = [&](int body, Scalar lo, Scalar hi, Scalar vel, Scalar eff) {
       const int iq = BipedTree::idx_q[std::size_t(body)], iv = BipedTree::idx_v[std::size_t(body)];
@@ -182,17 +172,6 @@ inline BipedModel makeBipedModel() {
     lim(B::hip_roll[side], -0.5, 0.5, 12, 150);
     lim(B::hip_pitch[side], -2.0, 0.6, 15, 150);
     lim(B::knee[side], 0.0, 2.3, 15, 200);
-    lim(B::ankle_pitch[side], -50 * std::numbers::pi / 180, 30 * std::numbers::pi / 180, 15, 0);
-    lim(B::ankle_roll[side], -25 * std::numbers::pi / 180, 25 * std::numbers::pi / 180, 15, 0);
-    lim(B::motor_a[side], -1.5, 1.5, 20, 60);
-    lim(B::motor_b[side], -1.5, 1.5, 20, 60);
-    for (int rod : {B::rod_a[side], B::rod_b[side]}) {
-      const int iq = BipedTree::idx_q[std::size_t(rod)], iv = BipedTree::idx_v[std::size_t(rod)];
-      m.lowerPositionLimit.segment<4>(iq).setConstant(-1.0);
-      m.upperPositionLimit.segment<4>(iq).setConstant(1.0);
-      m.velocityLimit.segment<3>(iv).setConstant(30);
-      m.effortLimit.segment<3>(iv).setZero();
-    }
   }
   m.velocityLimit.head<6>().setConstant(10);
   return m;

@@ -15,68 +15,55 @@
 ///   computeJointJacobians(model, data, q);  computeLoopJacobian(model, data, loops, ld);   // ld.J
 ///   computeBiasAccelerations(model, data, q, v);  computeLoopBias(model, data, loops, ld);  // ld.gamma
 ///   solveBipedAnkleIK(model, data, loops, ld, q, pitch, roll);   // SPIK: motor angles
-#include <type_traits>
-
 #include "spwbc/algorithms/jacobian.hpp"
 #include "spwbc/loops/loops.hpp"
 #include "spwbc/robots/biped.hpp"
 
 namespace spwbc::robots {
 
-using BipedAnkleL = Ankle2RSS1U<BipedBodies::knee[0], BipedBodies::ankle_pitch[0]>;
-using BipedAnkleR = Ankle2RSS1U<BipedBodies::knee[1], BipedBodies::ankle_pitch[1]>;
 using BipedLoops = MakeLoopSet_t<BipedTree, BipedAnkleL::Closures, BipedAnkleR::Closures>;
 using BipedLoopModel = LoopModel<BipedLoops>;
 using BipedLoopData = LoopData<BipedLoops>;
 
-namespace detail {
-template <class Mech, int First, std::size_t... I>
-constexpr bool sameLinks(std::index_sequence<I...>) {
-  return (std::is_same_v<typename BipedTree::template LinkAt<First + int(I)>, std::tuple_element_t<I, typename Mech::Links>> && ...);
-}
-}  // namespace detail
-static_assert(detail::sameLinks<BipedAnkleL, BipedBodies::ankle_pitch[0]>(std::make_index_sequence<6>{}),
-              "the biped's left ankle bodies must be the 2RSS-1U template's links");
-static_assert(detail::sameLinks<BipedAnkleR, BipedBodies::ankle_pitch[1]>(std::make_index_sequence<6>{}),
-              "the biped's right ankle bodies must be the 2RSS-1U template's links");
+static_assert(BipedAnkleL::pitch == BipedBodies::ankle_pitch[0] && BipedAnkleR::rod[1] == BipedBodies::rod_b[1],
+              "the biped's ankle bodies are the 2RSS-1U template's");
 static_assert(BipedLoops::NC == 12 && BipedLoops::NL == 4);
 static_assert(BipedLoops::NV_FORWARD == 16 && BipedLoops::NV_INVERSE == 16);
 
-/// The biped's ankle geometry of one side as template parameters (limits from the model).
+/// The biped's ankle geometry of one side (bipedGeometry().ankle[side]) with the limits of `model`.
 inline Ankle2RSS1UGeometry bipedAnkleGeometry(int side, const BipedModel& model) {
-  const AnkleGeometry a = bipedGeometry().ankle[side];
-  Ankle2RSS1UGeometry g;
-  g.ujoint = a.ujoint;
-  for (int i = 0; i < 2; ++i) {
-    g.crank_pivot[i] = a.crank_pivot[i];
-    g.crank_axis[i] = Vector3::UnitY();
-    g.crank_zero_dir[i] = -Vector3::UnitX();
-    g.crank_length[i] = a.crank_length[i];
-    g.rod_length[i] = a.rod_length[i];
-    g.foot_attach[i] = a.foot_attach[i];
-  }
+  Ankle2RSS1UGeometry g = bipedGeometry().ankle[side];
   const int iqp = BipedTree::idx_q[std::size_t(BipedBodies::ankle_pitch[side])];
   const int iqr = BipedTree::idx_q[std::size_t(BipedBodies::ankle_roll[side])];
-  const int iqm = BipedTree::idx_q[std::size_t(BipedBodies::motor_a[side])];
   g.pitch_limits[0] = model.lowerPositionLimit[iqp];
   g.pitch_limits[1] = model.upperPositionLimit[iqp];
   g.roll_limits[0] = model.lowerPositionLimit[iqr];
   g.roll_limits[1] = model.upperPositionLimit[iqr];
-  g.motor_limits[0] = model.lowerPositionLimit[iqm];
-  g.motor_limits[1] = model.upperPositionLimit[iqm];
+  for (int i = 0; i < 2; ++i) {
+    const int b = i == 0 ? BipedBodies::motor_a[side] : BipedBodies::motor_b[side];
+    const int iqm = BipedTree::idx_q[std::size_t(b)], ivm = BipedTree::idx_v[std::size_t(b)];
+    g.motor_limits[i][0] = model.lowerPositionLimit[iqm];
+    g.motor_limits[i][1] = model.upperPositionLimit[iqm];
+    g.motor_velocity[i] = model.velocityLimit[ivm];
+    g.motor_effort[i] = model.effortLimit[ivm];
+  }
   return g;
 }
 
 /// Loop model of the reference biped: closure frames of the four ankle loops, structural ranks
-/// measured at the standing configuration.
-inline BipedLoopModel makeBipedLoopModel(const BipedModel& model) {
+/// measured at the standing configuration. data / ld are workspaces.
+inline BipedLoopModel makeBipedLoopModel(const BipedModel& model, BipedData& data, BipedLoopData& ld) {
   BipedLoopModel lm;
   BipedAnkleL::addToLoopModel(lm, 0, bipedAnkleGeometry(0, model), "l_rod_a", "l_rod_b");
   BipedAnkleR::addToLoopModel(lm, 2, bipedAnkleGeometry(1, model), "r_rod_a", "r_rod_b");
-  static BipedData data;  // one-off workspace (not a stack temporary: a few tens of kB)
-  BipedLoopData ld;
   initializeLoopModel(model, data, lm, ld, bipedStandingConfiguration());
   return lm;
+}
+/// The same with workspaces on the stack (about 25 kB; start-up code only).
+inline BipedLoopModel makeBipedLoopModel(const BipedModel& model) {
+  BipedData data;
+  BipedLoopData ld;
+  return makeBipedLoopModel(model, data, ld);
 }
 
 /// q / v indices of the ankle joints of side s (0 left, 1 right).

@@ -10,10 +10,9 @@
 namespace spwbc::robots {
 
 /// Closed bent-knee stance (a: hip flexion [rad]); returns false if SPIK fails (q untouched then).
-inline bool bipedCrouchedConfiguration(const BipedModel& model, const BipedLoopModel& loops, Vec<BipedTree::NQ>& q,
-                                       Scalar a = 0.3) {
-  static BipedData data;  // workspace (not re-entrant; start-up only)
-  static BipedLoopData ld;
+/// data / ld are workspaces.
+inline bool bipedCrouchedConfiguration(const BipedModel& model, const BipedLoopModel& loops, BipedData& data,
+                                       BipedLoopData& ld, Vec<BipedTree::NQ>& q, Scalar a = 0.3) {
   Vec<BipedTree::NQ> qt = bipedStandingConfiguration();
   for (int s = 0; s < 2; ++s) {
     qt[BipedTree::idx_q[std::size_t(BipedBodies::hip_pitch[s])]] = -a;
@@ -26,6 +25,13 @@ inline bool bipedCrouchedConfiguration(const BipedModel& model, const BipedLoopM
   qt[2] -= data.oMi[std::size_t(BipedBodies::foot[0])].p.z() - sole;  // feet on the ground
   q = qt;
   return true;
+}
+/// The same with workspaces on the stack (about 25 kB; start-up code only).
+inline bool bipedCrouchedConfiguration(const BipedModel& model, const BipedLoopModel& loops, Vec<BipedTree::NQ>& q,
+                                       Scalar a = 0.3) {
+  BipedData data;
+  BipedLoopData ld;
+  return bipedCrouchedConfiguration(model, loops, data, ld, q, a);
 }
 
 }  // namespace spwbc::robots

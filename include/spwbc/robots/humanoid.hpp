@@ -123,26 +123,6 @@ struct HumanoidGeometry {
   Vector3 hand[2];           ///< hand point in the elbow (forearm) frame
 };
 
-/// The 2RSS-1U ankle of the reference legs, side 0 left / 1 right (mirrored in y), limits included.
-inline Ankle2RSS1UGeometry referenceAnkleGeometry(int side) {
-  using D = BipedDimensions;
-  const Scalar s = side == 0 ? 1.0 : -1.0;
-  Ankle2RSS1UGeometry a;
-  a.ujoint = Vector3(0, 0, -D::shank);
-  a.crank_pivot[0] = Vector3(0, s * D::motor_y, -D::shank + D::motor_a_height);
-  a.crank_pivot[1] = Vector3(0, -s * D::motor_y, -D::shank + D::motor_b_height);
-  for (int i = 0; i < 2; ++i) {
-    a.crank_axis[i] = Vector3::UnitY();
-    a.crank_zero_dir[i] = -Vector3::UnitX();
-    a.crank_length[i] = D::crank;
-  }
-  a.rod_length[0] = D::motor_a_height - D::attach_z;
-  a.rod_length[1] = D::motor_b_height - D::attach_z;
-  a.foot_attach[0] = Vector3(D::attach_x, s * D::motor_y, D::attach_z);
-  a.foot_attach[1] = Vector3(D::attach_x, -s * D::motor_y, D::attach_z);
-  return a;
-}
-
 inline HumanoidGeometry humanoidGeometry() {
   using D = BipedDimensions;
   using A = HumanoidArmDimensions;
@@ -151,7 +131,7 @@ inline HumanoidGeometry humanoidGeometry() {
   for (int side = 0; side < 2; ++side) {
     g.knee[side].knee_center = Vector3(0, 0, -D::thigh);
     g.knee[side].motor_pivot = Vector3(0, 0, -D::thigh + A::knee_motor_above);
-    g.ankle[side] = referenceAnkleGeometry(side);
+    g.ankle[side] = referenceAnkleGeometry(side);  // the biped's (robots/biped.hpp)
     g.hand[side] = Vector3(0, 0, -A::forearm);
   }
   for (int k = 0; k < 4; ++k) g.foot_vertices[k] = bg.foot_vertices[k];
@@ -201,7 +181,7 @@ inline HumanoidModel makeHumanoidModel() {
     auto mechanisms = [&](auto leg) {
       using Leg = decltype(leg);
       Leg::Knee::addToModel(m, geo.knee[side]);
-      Leg::Ankle::addToModel(m, geo.ankle[side]);
+      Leg::Ankle::addToModel(m, geo.ankle[side], ankleBoxInertias(geo.ankle[side]));  // the biped's masses
     };
     if (side == 0) mechanisms(HumanoidLegL{});
     else mechanisms(HumanoidLegR{});

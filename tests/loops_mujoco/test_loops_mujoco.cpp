@@ -198,7 +198,7 @@ TYPED_TEST(MujocoLoops, SettledPassiveJointsMatchForwardSolver) {
   }
   // MuJoCo's constraints are soft (solref/solimp): the residual decays, so the comparison is
   // limited by how far it has settled. Measured after 10 s: |efc_pos| 4e-16 m, hinges 1.1e-12 rad
-XX
+  // (the humanoid's knee, the slowest to settle), rod axes 8e-13 rad.
   EXPECT_LT(wRes.value(), 5e-15);
   EXPECT_LT(wAng.value(), 1e-11);
   EXPECT_LT(wRod.value(), 1e-11);

@@ -19,7 +19,9 @@
 #include <mujoco_backend.hpp>
 #include <sim_controllers.hpp>
 #include <sim_robots.hpp>
+#include <sim_sensors.hpp>
 
+#include <spwbc/estimation/estimation.hpp>
 #include <spwbc/hardware/hardware.hpp>
 #include <spwbc/wbc/hold_references.hpp>
 #include <spwbc/wbc/serial_model.hpp>
@@ -51,6 +53,7 @@ struct Options {
   Scalar duration = -1;  // < 0: the whole schedule
   bool disturbances = true;
   bool quick = false;
+  bool ground_truth = false;  // run the controllers on the simulator's base state instead of the EKF's
   Scalar body_gains[4] = {60, 15, 150, 25};  // kp_lin, kd_lin, kp_ang, kd_ang of eq. 18
   Scalar floor_friction = 1.0;  // MuJoCo's sliding friction of the floor and soles (the controllers assume 0.6)
   Scalar drop_height = 0.3;  // [m] (Fig. 9's ball: 5 kg; 0.3 m → 12.1 N s, see docs/simulation.md)
@@ -216,6 +219,7 @@ bool parse(int argc, char** argv, Options& o) {
     else if (a == "--out") o.out_dir = next("a directory");
     else if (a == "--no-disturbances") o.disturbances = false;
     else if (a == "--quick") o.quick = true;
+    else if (a == "--ground-truth") o.ground_truth = true;
     else if (a == "--drop-height") o.drop_height = std::atof(next("metres"));
     else if (a == "--floor-friction") o.floor_friction = std::atof(next("mu"));
     else if (a == "--body-gains") {
@@ -225,6 +229,7 @@ bool parse(int argc, char** argv, Options& o) {
     }
     else if (a == "-h" || a == "--help") {
       std::puts("biped_sim [--robot biped|humanoid] [--controller rd|fd|dmc] [--duration S] [--out DIR] [--no-disturbances] [--quick]\n"
+                "          [--ground-truth]\n"
                 "          [--drop-height M] [--body-gains KP_LIN,KD_LIN,KP_ANG,KD_ANG] [--floor-friction MU]");
       std::exit(0);
     } else {
@@ -279,6 +284,32 @@ int run(const Options& opt) {
       if (m->geom_condim[g] >= 3) m->geom_friction[3 * g] = opt.floor_friction;
   }
   robot.resetTo(q0, v0);
+
+  // State estimation (docs/estimation.md): simulated IMU and encoders with noise, bias and
+  // quantisation; the Bloesch EKF fuses the IMU with the stance feet's kinematics through the
+  // loops; contacts from the controller's normal forces. --ground-truth skips it.
+  using Backend = typename BackendOf<R>::type;
+  sim::SimSensorsT<Backend> sensors;
+  sensors.reset(robot);
+  estimation::EkfSettings es;
+  es.acc_noise = sensors.options().acc.sigma * std::sqrt(robot.period());
+  es.gyro_noise = sensors.options().gyro.sigma * std::sqrt(robot.period());
+  static estimation::BloeschEkf<2> ekf(es);
+  static estimation::FootKinematicsData<Loops> kd;
+  estimation::ContactDetector<2> contacts;
+  contacts.reset(true);
+  ekf.initialize(q0.head<3>(), Quaternion(q0[6], q0[3], q0[4], q0[5]).normalized().toRotationMatrix());
+  const Vec<NA> enc_sigma = Vec<NA>::Constant(sensors.options().encoderSigma());
+  const std::array<int, 2> feet = {R::foot_body[0], R::foot_body[1]};
+  const std::array<Vector3, 2> soles = {params.frame_placement[std::size_t(D::Contacts::frame[0])].p,
+                                        params.frame_placement[std::size_t(D::Contacts::frame[1])].p};
+  std::array<Vector3, 2> s_foot;
+  std::array<Mat<3, NA>, 2> J_foot;
+  hardware::StateUpdateOptions su_opt;
+  su_opt.base_from_ground_truth = opt.ground_truth;
+  long est_not_ok = 0;
+  double est_v_err2 = 0, est_tilt_err2 = 0;
+  long est_n = 0;
 
   auto ctrl = sim::makeController<R>(opt.controller.c_str(), model, loops, params);
   if (!ctrl) {
@@ -343,10 +374,26 @@ int run(const Options& opt) {
   // --- The control loop -------------------------------------------------------------------------
   for (long k = 0; k < n_ticks; ++k) {
     const Scalar t = k * dt;
-    const hardware::RobotReadingT<NA> r = robot.read();
+    const hardware::RobotReadingT<NA> truth = robot.read();
+    const hardware::RobotReadingT<NA> r = opt.ground_truth ? truth : sensors.read(robot);
     safety.onReading(r);
     if (!safety.engaged()) {
-      const auto su = hardware::updateState<Loops>(model, data, loops, ld, r, q, v);
+      const auto su = hardware::updateState<Loops>(model, data, loops, ld, r, q, v, su_opt);
+      if (!opt.ground_truth && su.ok()) {
+        bool ok = ekf.predict(r.imu, dt) == estimation::EstimatorStatus::Ok;
+        ok = ok && estimation::footKinematics(model, data, loops, ld, q, feet, soles, kd, s_foot, J_foot) ==
+                       estimation::EstimatorStatus::Ok;
+        const auto& c = contacts.update({out.wrench[0][5], out.wrench[1][5]});  // last tick's normal forces
+        for (int i = 0; ok && i < 2; ++i)
+          ekf.update(i, c[std::size_t(i)], s_foot[std::size_t(i)], J_foot[std::size_t(i)], enc_sigma);
+        if (!ok) ++est_not_ok;
+        ekf.writeBase(q, v);
+        const Matrix3 Rt = Quaternion(truth.base_pose[6], truth.base_pose[3], truth.base_pose[4], truth.base_pose[5]).toRotationMatrix();
+        est_v_err2 += (ekf.velocity() - Rt * truth.base_twist.template tail<3>()).squaredNorm();
+        const Vector3 zt = Rt.col(2), ze = ekf.rotation().col(2);
+        est_tilt_err2 += std::pow(std::atan2(zt.cross(ze).norm(), zt.dot(ze)), 2);
+        ++est_n;
+      }
       if (!su.ok()) {
         ++state_failures;
         if (su.status == hardware::StateUpdateStatus::PositionSolverFailed ||
@@ -400,7 +447,7 @@ int run(const Options& opt) {
       robot.applyImpulse(R::pelvis_body, e.impulse, 0.01, pt);
       EventResult er;
       er.ev = e;
-      const Matrix3 R = Quaternion(r.base_pose[6], r.base_pose[3], r.base_pose[4], r.base_pose[5]).toRotationMatrix();
+      const Matrix3 R = Quaternion(truth.base_pose[6], truth.base_pose[3], truth.base_pose[4], truth.base_pose[5]).toRotationMatrix();
       er.pitch0 = std::asin(std::clamp(-R(2, 0), Scalar(-1), Scalar(1)));
       events.push_back(er);
       ++next_event;
@@ -496,6 +543,11 @@ int run(const Options& opt) {
   if (safety.engaged())
     std::printf("safe mode              engaged at t = %.3f s (reading check: %s, joint %d)\n", t_safe,
                 hardware::to_string(safety.lastReadingFault().status), safety.lastReadingFault().joint);
+  if (opt.ground_truth) std::printf("state                  ground truth of the simulator (--ground-truth)\n");
+  else std::printf("state estimate         Bloesch EKF on simulated IMU + encoders: base velocity RMSE %.4f m/s, tilt "
+                   "RMSE %.3f deg, %ld ticks with an estimator failure\n",
+                   est_n ? std::sqrt(est_v_err2 / double(est_n)) : 0.0, est_n ? std::sqrt(est_tilt_err2 / double(est_n)) * 180 / kPi : 0.0,
+                   est_not_ok);
   std::printf("controller tick        median %.0f us, p99 %.0f us, max %.0f us over %zu ticks "
               "(wall clock, std::chrono::steady_clock, shared machine)\n",
               med, p99, mx, tick_us.size());

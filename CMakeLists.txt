@@ -38,7 +38,7 @@ install(FILES models/biped.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/spwbc/models
 
 # MuJoCo 2.2.2 (Debian's libmujoco-dev): the tests' independent reference and the robot of the
 # simulation example. Optional; found once here so every subdirectory sees mujoco::mujoco.
-if(SPWBC_BUILD_TESTS OR SPWBC_BUILD_EXAMPLES)
+if(SPWBC_BUILD_TESTS OR SPWBC_BUILD_EXAMPLES OR SPWBC_BUILD_BENCHMARKS)
   find_package(mujoco CONFIG QUIET)
   if(mujoco_FOUND)
     # Debian's package lists the non-existent /usr/include/libqhull_r/ in mujoco::mujoco's include

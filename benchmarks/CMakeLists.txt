@@ -11,3 +11,8 @@ foreach(src ${SPWBC_BENCH_SOURCES})
     target_compile_options(${name} PRIVATE -march=native)
   endif()
 endforeach()
+# bench_dynamics times MuJoCo's corresponding stages side by side when MuJoCo is available.
+if(TARGET mujoco::mujoco)
+  target_link_libraries(bench_dynamics PRIVATE mujoco::mujoco)
+  target_compile_definitions(bench_dynamics PRIVATE SPWBC_BENCH_MUJOCO SPWBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

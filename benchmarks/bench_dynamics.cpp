@@ -1,33 +1,123 @@
-// Dynamics-core timings on the reference biped (nv = 34, 21 bodies).
+// Dynamics-core timings on the reference biped (nv = 34, 21 bodies), and, when MuJoCo 2.2.2 is
+// found at configure time, MuJoCo's corresponding stages on models/biped.xml in the same binary
+// and run, on the same 64 states. A table of ratios spwbc / MuJoCo is printed after the run.
 // Run: ./bench_dynamics --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
 #include <array>
+#include <cstdio>
+#include <map>
 #include <random>
+#include <string>
 
 #include "spwbc/algorithms.hpp"
 #include "spwbc/robots/biped.hpp"
+
+#ifdef SPWBC_BENCH_MUJOCO
+#include <mujoco/mujoco.h>
+#endif
 
 using namespace spwbc;
 using robots::BipedTree;
 
 namespace {
 constexpr int kStates = 64;
+constexpr int NQ = BipedTree::NQ, NV = BipedTree::NV, NB = BipedTree::NB;
+
+#ifdef SPWBC_BENCH_MUJOCO
+/// models/biped.xml loaded with equalities and contacts off (the plain tree dynamics spwbc
+/// computes), and the 64 states in MuJoCo's coordinates. The map (see tests/mujoco): qpos stores
+/// quaternions (w, x, y, z); the free joint's qvel is [ṗ (world) = R v_b; ω_b]; qacc = P v̇ + Ṗ v with
+/// Ṗ v = R (ω_b × v_b) in the free joint's linear slots.
+struct Mujoco {
+  mjModel* m = nullptr;
+  mjData* d = nullptr;
+  std::array<int, NB> body{};
+  std::array<std::array<double, NQ>, kStates> qpos{};
+  std::array<std::array<double, NV>, kStates> qvel{}, qacc{};
+  std::array<double, 3 * NV> jacp{}, jacr{};
+
+  bool load(const Model<BipedTree>& model) {
+    char err[1024] = "";
+    m = mj_loadXML(SPWBC_SOURCE_DIR "/models/biped.xml", nullptr, err, sizeof(err));
+    if (!m || m->nq != NQ || m->nv != NV) return false;
+    m->opt.disableflags |= mjDSBL_EQUALITY | mjDSBL_CONTACT;
+    d = mj_makeData(m);
+    for (int i = 0; i < NB; ++i) body[std::size_t(i)] = mj_name2id(m, mjOBJ_BODY, model.names[std::size_t(i)]);
+    return true;
+  }
+  void convert(const Model<BipedTree>& model, int k, const Vec<NQ>& q, const Vec<NV>& v, const Vec<NV>& a) {
+    auto& P = qpos[std::size_t(k)];
+    auto& V = qvel[std::size_t(k)];
+    auto& A = qacc[std::size_t(k)];
+    for (int i = 0; i < NB; ++i) {
+      const auto b = std::size_t(i);
+      const int j = mj_name2id(m, mjOBJ_JOINT, model.names[b]);
+      const int iq = BipedTree::idx_q[b], iv = BipedTree::idx_v[b];
+      const auto qa = std::size_t(m->jnt_qposadr[j]), da = std::size_t(m->jnt_dofadr[j]);
+      switch (BipedTree::kinds[b]) {
+        case JointKind::Revolute:
+          P[qa] = q[iq], V[da] = v[iv], A[da] = a[iv];
+          break;
+        case JointKind::Spherical:
+          P[qa] = q[iq + 3];
+          for (std::size_t c = 0; c < 3; ++c) P[qa + 1 + c] = q[iq + int(c)];
+          for (std::size_t c = 0; c < 3; ++c) V[da + c] = v[iv + int(c)], A[da + c] = a[iv + int(c)];
+          break;
+        case JointKind::FreeFlyer: {
+          const Matrix3 R = Quaternion(q[iq + 6], q[iq + 3], q[iq + 4], q[iq + 5]).normalized().toRotationMatrix();
+          const Vector3 w = v.segment<3>(iv), vb = v.segment<3>(iv + 3);
+          const Vector3 pd = R * vb, pdd = R * (a.segment<3>(iv + 3) + w.cross(vb));
+          for (std::size_t c = 0; c < 3; ++c) {
+            P[qa + c] = q[iq + int(c)];
+            P[qa + 4 + c] = q[iq + 3 + int(c)];
+            V[da + c] = pd[int(c)], V[da + 3 + c] = w[int(c)];
+            A[da + c] = pdd[int(c)], A[da + 3 + c] = a[iv + int(c)];
+          }
+          P[qa + 3] = q[iq + 6];
+          break;
+        }
+        case JointKind::Fixed: break;
+      }
+    }
+  }
+  void set(std::size_t k) {
+    mju_copy(d->qpos, qpos[k].data(), NQ);
+    mju_copy(d->qvel, qvel[k].data(), NV);
+    mju_copy(d->qacc, qacc[k].data(), NV);
+  }
+  ~Mujoco() {
+    if (d) mj_deleteData(d);
+    if (m) mj_deleteModel(m);
+  }
+};
+#endif
+
 struct States {
   robots::BipedModel model = robots::makeBipedModel();
   robots::BipedData data;
-  std::array<Vec<39>, kStates> q;
-  std::array<Vec<34>, kStates> v, a;
+  std::array<Vec<NQ>, kStates> q;
+  std::array<Vec<NV>, kStates> v, a;
+#ifdef SPWBC_BENCH_MUJOCO
+  Mujoco mj;
+  bool have_mj = false;
+#endif
   States() {
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> u(-1, 1);
     for (int k = 0; k < kStates; ++k) {
       randomConfiguration(model, rng, q[std::size_t(k)]);
-      for (int i = 0; i < 34; ++i) {
+      for (int i = 0; i < NV; ++i) {
         v[std::size_t(k)][i] = u(rng);
         a[std::size_t(k)][i] = u(rng);
       }
     }
+#ifdef SPWBC_BENCH_MUJOCO
+    have_mj = mj.load(model);
+    if (have_mj)
+      for (int k = 0; k < kStates; ++k)
+        mj.convert(model, k, q[std::size_t(k)], v[std::size_t(k)], a[std::size_t(k)]);
+#endif
   }
 };
 States& S() {
@@ -45,6 +135,29 @@ void loop(benchmark::State& st, F&& f) {
     k = (k + 1) % kStates;
   }
 }
+
+/// What the WBC's tree-kinematics fill reads after the dynamics pass (robots/biped_wbc.hpp):
+/// body + two foot frame Jacobians (LWA), 8 sole-vertex point Jacobians, 3 frame bias accelerations.
+struct TickOut {
+  Mat<6, NV> Jframe[3];
+  Mat<3, NV> Jvert[8];
+  Motion dJv[3];
+};
+TickOut& tickOut() {
+  static TickOut t;
+  return t;
+}
+void readTickTerms(States& s) {
+  auto& t = tickOut();
+  const int frames[3] = {0, robots::BipedBodies::foot[0], robots::BipedBodies::foot[1]};
+  const Vector3 vertex(0.1, 0.04, -0.06);
+  for (int f = 0; f < 3; ++f)
+    getFrameJacobian(s.model, s.data, frames[f], SE3(), ReferenceFrame::LocalWorldAligned, t.Jframe[f]);
+  for (int p = 0; p < 8; ++p) getPointJacobian(s.model, s.data, frames[1 + p / 4], vertex, t.Jvert[p]);
+  for (int f = 0; f < 3; ++f)
+    t.dJv[f] = frameBiasAcceleration(s.model, s.data, frames[f], SE3(), ReferenceFrame::LocalWorldAligned);
+  benchmark::DoNotOptimize(&t);
+}
 }  // namespace
 
 static void fk_placements(benchmark::State& st) {
@@ -57,7 +170,7 @@ static void jacobians_all_joints(benchmark::State& st) {
   loop(st, [](States& s, std::size_t k) { computeJointJacobians(s.model, s.data, s.q[k]); });
 }
 static void jacobian_frame_foot(benchmark::State& st) {
-  static Mat<6, 34> J;
+  static Mat<6, NV> J;
   computeJointJacobians(S().model, S().data, S().q[0]);
   loop(st, [](States& s, std::size_t) {
     getFrameJacobian(s.model, s.data, 6, SE3(), ReferenceFrame::LocalWorldAligned, J);
@@ -85,6 +198,17 @@ static void com(benchmark::State& st) {
 static void com_jacobian(benchmark::State& st) {
   loop(st, [](States& s, std::size_t k) { benchmark::DoNotOptimize(jacobianCenterOfMass(s.model, s.data, s.q[k])); });
 }
+/// The full tick's kinematics and dynamics fill as separate calls (what the WBC's
+/// detail::fillTreeKinematics does): crba (placements, joint Jacobians, H), nonLinearEffects
+/// (C + g), computeBiasAccelerations, then the frame / point Jacobians and J̇v reads.
+static void tick_fill_separate(benchmark::State& st) {
+  loop(st, [](States& s, std::size_t k) {
+    spwbc::crba(s.model, s.data, s.q[k]);
+    nonLinearEffects(s.model, s.data, s.q[k], s.v[k]);
+    computeBiasAccelerations(s.model, s.data, s.q[k], s.v[k]);
+    readTickTerms(s);
+  });
+}
 
 BENCHMARK(fk_placements);
 BENCHMARK(fk_pos_vel_acc);
@@ -97,4 +221,165 @@ BENCHMARK(gravity);
 BENCHMARK(crba);
 BENCHMARK(com);
 BENCHMARK(com_jacobian);
-BENCHMARK_MAIN();
+BENCHMARK(tick_fill_separate);
+
+namespace {
+/// A spwbc case and the MuJoCo case that does the same work, with the MuJoCo stages it contains.
+struct Pair {
+  const char* ours;
+  const char* mujoco;
+  const char* stages;
+};
+constexpr Pair kPairs[] = {
+    {"fk_placements", "mj_placements", "mj_kinematics"},
+    {"jacobians_all_joints", "mj_joint_subspaces", "mj_kinematics + mj_comPos (cdof: every joint's motion subspace)"},
+    {"jacobian_frame_foot", "mj_jac_foot", "mj_jac (one body, after the position stages)"},
+    {"rnea", "mj_rnea", "mj_kinematics + mj_comPos + mj_comVel + mj_rne(flg_acc=1)"},
+    {"nle", "mj_nle", "mj_kinematics + mj_comPos + mj_comVel + mj_rne(flg_acc=0)"},
+    {"crba", "mj_H", "mj_kinematics + mj_comPos + mj_crb (sparse qM, no mj_fullM)"},
+    {"tick_fill_separate", "mj_tick_fill",
+     "mj_kinematics + mj_comPos + mj_crb + mj_comVel + mj_rne(0) + 11 mj_jac + mj_rnePostConstraint"},
+    {"tick_fill_all_terms", "mj_tick_fill", "as above"},
+};
+}  // namespace
+
+#ifdef SPWBC_BENCH_MUJOCO
+namespace {
+template <class F>
+void mjLoop(benchmark::State& st, F&& f) {
+  auto& s = S();
+  if (!s.have_mj) {
+    st.SkipWithError("models/biped.xml did not load");
+    return;
+  }
+  std::size_t k = 0;
+  for (auto _ : st) {
+    s.mj.set(k);
+    f(s.mj.m, s.mj.d);
+    benchmark::ClobberMemory();
+    k = (k + 1) % kStates;
+  }
+}
+}  // namespace
+static void mj_placements(benchmark::State& st) {
+  mjLoop(st, [](const mjModel* m, mjData* d) { mj_kinematics(m, d); });
+}
+static void mj_joint_subspaces(benchmark::State& st) {
+  mjLoop(st, [](const mjModel* m, mjData* d) {
+    mj_kinematics(m, d);
+    mj_comPos(m, d);
+  });
+}
+static void mj_jac_foot(benchmark::State& st) {
+  auto& s = S();
+  if (s.have_mj) {
+    s.mj.set(0);
+    mj_kinematics(s.mj.m, s.mj.d);
+    mj_comPos(s.mj.m, s.mj.d);
+  }
+  loop(st, [](States& s, std::size_t) {
+    const int b = s.mj.body[std::size_t(robots::BipedBodies::foot[0])];
+    mj_jac(s.mj.m, s.mj.d, s.mj.jacp.data(), s.mj.jacr.data(), s.mj.d->xpos + 3 * b, b);
+    benchmark::DoNotOptimize(s.mj.jacp.data());
+  });
+}
+static void mj_rnea(benchmark::State& st) {
+  mjLoop(st, [](const mjModel* m, mjData* d) {
+    mj_kinematics(m, d);
+    mj_comPos(m, d);
+    mj_comVel(m, d);
+    mj_rne(m, d, 1, d->qfrc_inverse);
+  });
+}
+static void mj_nle(benchmark::State& st) {
+  mjLoop(st, [](const mjModel* m, mjData* d) {
+    mj_kinematics(m, d);
+    mj_comPos(m, d);
+    mj_comVel(m, d);
+    mj_rne(m, d, 0, d->qfrc_bias);
+  });
+}
+static void mj_H(benchmark::State& st) {
+  mjLoop(st, [](const mjModel* m, mjData* d) {
+    mj_kinematics(m, d);
+    mj_comPos(m, d);
+    mj_crb(m, d);
+  });
+}
+static void mj_tick_fill(benchmark::State& st) {
+  mjLoop(st, [](const mjModel* m, mjData* d) {
+    auto& mj = S().mj;
+    mj_kinematics(m, d);
+    mj_comPos(m, d);
+    mj_crb(m, d);
+    mj_comVel(m, d);
+    mj_rne(m, d, 0, d->qfrc_bias);
+    const int frames[3] = {0, robots::BipedBodies::foot[0], robots::BipedBodies::foot[1]};
+    for (int f = 0; f < 3; ++f) {
+      const int b = mj.body[std::size_t(frames[f])];
+      mj_jac(m, d, mj.jacp.data(), mj.jacr.data(), d->xpos + 3 * b, b);
+    }
+    for (int p = 0; p < 8; ++p) {
+      const int b = mj.body[std::size_t(frames[1 + p / 4])];
+      mj_jac(m, d, mj.jacp.data(), nullptr, d->xpos + 3 * b, b);
+    }
+    mju_zero(d->qacc, NV);  // bias accelerations: cacc at v̇ = 0
+    mj_rnePostConstraint(m, d);
+  });
+}
+BENCHMARK(mj_placements);
+BENCHMARK(mj_joint_subspaces);
+BENCHMARK(mj_jac_foot);
+BENCHMARK(mj_rnea);
+BENCHMARK(mj_nle);
+BENCHMARK(mj_H);
+BENCHMARK(mj_tick_fill);
+#endif
+
+namespace {
+/// Console output plus, at the end, the table spwbc / MuJoCo of the median (or single-run) CPU
+/// times (CPU rather than wall time: the machine is shared, and wall time counts descheduling).
+class RatioReporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    ConsoleReporter::ReportRuns(runs);
+    for (const Run& r : runs) {
+      if (r.error_occurred) continue;
+      const double ns = r.GetAdjustedCPUTime() / benchmark::GetTimeUnitMultiplier(r.time_unit) * 1e9;
+      const std::string name = r.run_name.function_name;
+      if (r.run_type == Run::RT_Aggregate && r.aggregate_name == "median") median_[name] = ns;
+      else if (r.run_type == Run::RT_Iteration) single_[name] = ns;
+    }
+  }
+  void Finalize() override {
+    ConsoleReporter::Finalize();
+    std::printf("\n%-22s %10s %-20s %10s %7s  %s\n", "spwbc case", "CPU ns", "MuJoCo case", "CPU ns",
+                "ratio", "MuJoCo stages");
+    for (const Pair& p : kPairs) {
+      const double a = time(p.ours), b = time(p.mujoco);
+      if (a < 0) continue;
+      if (b < 0)
+        std::printf("%-22s %10.1f %-20s %10s %7s  %s\n", p.ours, a, p.mujoco, "-", "-", "(MuJoCo not built)");
+      else
+        std::printf("%-22s %10.1f %-20s %10.1f %7.2f  %s\n", p.ours, a, p.mujoco, b, a / b, p.stages);
+    }
+  }
+
+ private:
+  double time(const std::string& n) const {
+    if (auto it = median_.find(n); it != median_.end()) return it->second;
+    if (auto it = single_.find(n); it != single_.end()) return it->second;
+    return -1;
+  }
+  std::map<std::string, double> median_, single_;
+};
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  RatioReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+  return 0;
+}

@@ -210,6 +210,17 @@ static void tick_fill_separate(benchmark::State& st) {
   });
 }
 
+/// The same fill from one pass: computeAllTerms, then the same reads.
+static void tick_fill_all_terms(benchmark::State& st) {
+  loop(st, [](States& s, std::size_t k) {
+    computeAllTerms(s.model, s.data, s.q[k], s.v[k]);
+    readTickTerms(s);
+  });
+}
+static void all_terms(benchmark::State& st) {
+  loop(st, [](States& s, std::size_t k) { computeAllTerms(s.model, s.data, s.q[k], s.v[k]); });
+}
+
 BENCHMARK(fk_placements);
 BENCHMARK(fk_pos_vel_acc);
 BENCHMARK(jacobians_all_joints);
@@ -222,6 +233,8 @@ BENCHMARK(crba);
 BENCHMARK(com);
 BENCHMARK(com_jacobian);
 BENCHMARK(tick_fill_separate);
+BENCHMARK(all_terms);
+BENCHMARK(tick_fill_all_terms);
 
 namespace {
 /// A spwbc case and the MuJoCo case that does the same work, with the MuJoCo stages it contains.

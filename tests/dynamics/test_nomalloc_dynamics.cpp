@@ -46,6 +46,8 @@ TEST(NoMalloc, EveryDynamicsAlgorithm) {
       sink += nonLinearEffects(model, data, q, v).sum();
       sink += computeGeneralizedGravity(model, data, q).sum();
       sink += crba(model, data, q).sum();
+      computeAllTerms(model, data, q, v);
+      sink += data.M.sum() + data.nle.sum();
       sink += centerOfMass(model, data, q).sum();
       sink += jacobianCenterOfMass(model, data, q).sum();
       sink += totalMass(model);

@@ -493,3 +493,59 @@ TEST_F(MujocoBiped, ConnectRowsMatchPointJacobians) {
 }
 
 }  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// computeAllTerms: the one-pass fill of a tick (placements, joint Jacobians, velocities, bias
+// accelerations, C + g, H) against MuJoCo at the same states.
+
+TEST_F(MujocoBiped, AllTermsMatchAtRandomStates) {
+  treeOnly();
+  std::mt19937 rng(spwbc::test::kSeed + 3);
+  WorstError w_H("computeAllTerms H vs Pt fullM P"), w_nle("computeAllTerms C+g vs Pt (qfrc_bias + H_mj Pdot v)"),
+      w_pos("computeAllTerms oMi vs xpos, xmat"), w_vel("computeAllTerms v vs mj_objectVelocity"),
+      w_jac("computeAllTerms body Jacobian LWA vs mj_jacBody P"),
+      w_acc("computeAllTerms J̇v (LWA) vs mj_objectAcceleration at qacc = Pdot v");
+  Vec<NQ> q;
+  Vec<NV> v, a;
+  MatX jacp(3, m_->nv), jacr(3, m_->nv), Jmj(6, m_->nv);
+  Mat<6, NV> J;
+  for (int s = 0; s < kSamples; ++s) {
+    randomState(rng, q, v, a);
+    const MatX Pq = P(q);
+    const VecX pdv = Pdot_v(q, v);
+    setState(q, v);
+    mj_forward(m_, d_);
+    const MatX Hmj = fullM();
+    // v̇ = 0 in our coordinates is qacc = Ṗ v in MuJoCo's: the bias accelerations.
+    Eigen::Map<VecX>(d_->qacc, m_->nv) = pdv;
+    mj_rnePostConstraint(m_, d_);
+
+    computeAllTerms(model_, data_, q, v);
+    w_H.add(relError(data_.M, Pq.transpose() * Hmj * Pq));
+    w_nle.add(relError(data_.nle, Pq.transpose() * (Eigen::Map<const VecX>(d_->qfrc_bias, m_->nv) + Hmj * pdv)));
+    for (int i = 0; i < NB; ++i) {
+      const auto b = std::size_t(i);
+      const int mb = body_[b];
+      const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> xmat(d_->xmat + 9 * mb);
+      w_pos.add(relError(data_.oMi[b].p, Eigen::Map<const Vector3>(d_->xpos + 3 * mb)));
+      w_pos.add(relError(data_.oMi[b].R, Matrix3(xmat)));
+      mjtNum vel[6], acc[6];
+      mj_objectVelocity(m_, d_, mjOBJ_XBODY, mb, vel, 1);
+      w_vel.add(relError(data_.v[b], Eigen::Map<const Vector6>(vel)));
+      getFrameJacobian(model_, data_, i, SE3(), ReferenceFrame::LocalWorldAligned, J);
+      mj_jacBody(m_, d_, jacp.data(), jacr.data(), mb);
+      Jmj << jacr, jacp;
+      w_jac.add(relError(J, Jmj * Pq));
+      // mj_objectAcceleration(local): [ω̇; p̈ - Rᵀ g] in body axes; ours (LWA): [ω̇; p̈] in world axes.
+      mj_objectAcceleration(m_, d_, mjOBJ_XBODY, mb, acc, 1);
+      const Matrix3& R = data_.oMi[b].R;
+      Motion expected;
+      expected.head<3>() = R * Eigen::Map<const Vector3>(acc);
+      expected.tail<3>() = R * Eigen::Map<const Vector3>(acc + 3) + model_.gravity;
+      w_acc.add(relError(frameBiasAcceleration(model_, data_, i, SE3(), ReferenceFrame::LocalWorldAligned), expected));
+    }
+  }
+  // Measured (g++-12 Release, 100 states): worst 6.9e-15 (J̇v), the rest <= 1.5e-15; 1e-13 leaves ~10x
+  // and holds the "no accuracy loss, <= 1e-12" claim.
+  for (const WorstError* w : {&w_H, &w_nle, &w_pos, &w_vel, &w_jac, &w_acc}) EXPECT_LE(w->value(), 1e-13);
+}

@@ -29,6 +29,33 @@ inline void crbaAncestors(Data<Tree>& data, const Mat<6, NVI>& F) {
 }
 }  // namespace detail
 
+namespace detail {
+/// Forward step of the CRBA for body i: oI_i, the inertia in the World frame (needs data.oMi[i]).
+template <class Tree, int i>
+SPWBC_INLINE void crbaWorldInertia(const Model<Tree>& model, Data<Tree>& data) {
+  data.Ycrb[i] = model.inertia[i].transformed(data.oMi[i]);
+}
+/// Backward step of the CRBA for body i: F_i = I^c_i J_i, the H blocks of i and its ancestors, and
+/// I^c_λ(i) += I^c_i (needs data.J and data.Ycrb[i] complete).
+template <class Tree, int i>
+inline void crbaBackwardStep(Data<Tree>& data) {
+  using J = typename Tree::template JointAt<i>;
+  constexpr int p = Tree::parents[i];
+  if constexpr (J::NV > 0) {
+    const auto Ji = data.J.template middleCols<J::NV>(Tree::idx_v[i]);
+    const Mat<6, J::NV> F = data.Ycrb[i].mulBlock(Ji);
+    if constexpr (J::NV == 1) {
+      data.M(Tree::idx_v[i], Tree::idx_v[i]) = Ji.col(0).dot(F.col(0));
+    } else {  // symmetrise the diagonal block so that H == Hᵀ exactly
+      const Mat<J::NV, J::NV> Hii = Ji.transpose() * F;
+      data.M.template block<J::NV, J::NV>(Tree::idx_v[i], Tree::idx_v[i]) = 0.5 * (Hii + Hii.transpose());
+    }
+    crbaAncestors<Tree, i, i, J::NV>(data, F);
+  }
+  if constexpr (p >= 0) data.Ycrb[p] += data.Ycrb[i];
+}
+}  // namespace detail
+
 /// H(q) in data.M (full symmetric).
 template <class Tree>
 const Mat<Tree::NV, Tree::NV>& crba(const Model<Tree>& model, Data<Tree>& data, const Vec<Tree::NQ>& q) {
@@ -36,25 +63,9 @@ const Mat<Tree::NV, Tree::NV>& crba(const Model<Tree>& model, Data<Tree>& data, 
     constexpr int i = I;
     detail::fkPlacement<Tree, i>(model, data, q);
     detail::jointJacobianColumns<Tree, i>(model, data);
-    data.Ycrb[i] = model.inertia[i].transformed(data.oMi[i]);
+    detail::crbaWorldInertia<Tree, i>(model, data);
   });
-  staticForReverse<Tree::NB>([&](auto I) {
-    constexpr int i = I;
-    using J = typename Tree::template JointAt<i>;
-    constexpr int p = Tree::parents[i];
-    if constexpr (J::NV > 0) {
-      const auto Ji = data.J.template middleCols<J::NV>(Tree::idx_v[i]);
-      const Mat<6, J::NV> F = data.Ycrb[i].mulBlock(Ji);
-      if constexpr (J::NV == 1) {
-        data.M(Tree::idx_v[i], Tree::idx_v[i]) = Ji.col(0).dot(F.col(0));
-      } else {  // symmetrise the diagonal block so that H == Hᵀ exactly
-        const Mat<J::NV, J::NV> Hii = Ji.transpose() * F;
-        data.M.template block<J::NV, J::NV>(Tree::idx_v[i], Tree::idx_v[i]) = 0.5 * (Hii + Hii.transpose());
-      }
-      detail::crbaAncestors<Tree, i, i, J::NV>(data, F);
-    }
-    if constexpr (p >= 0) data.Ycrb[p] += data.Ycrb[i];
-  });
+  staticForReverse<Tree::NB>([&](auto I) { detail::crbaBackwardStep<Tree, I>(data); });
   return data.M;
 }
 

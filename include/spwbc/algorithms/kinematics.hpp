@@ -69,29 +69,37 @@ void forwardKinematics(const Model<Tree>& model, Data<Tree>& data, const Vec<Tre
 }
 
 namespace detail {
+/// Velocity and acceleration of body i from its parent's (needs data.liMi[i]); WithAcceleration =
+/// false is the step at v̇ = 0 (the bias acceleration):
+///   v_i = iX_λ v_λ + S_i q̇_i,   a_i = iX_λ a_λ + v_i × S_i q̇_i (+ S_i q̈_i).
+template <bool WithAcceleration, class Tree, int i>
+SPWBC_INLINE void velocityAccelerationStep(const Model<Tree>& model, Data<Tree>& data, const Vec<Tree::NV>& v,
+                                           const Vec<Tree::NV>* a) {
+  using J = typename Tree::template JointAt<i>;
+  constexpr int p = Tree::parents[i];
+  Motion vi = Motion::Zero(), ai = Motion::Zero();
+  if constexpr (p >= 0) {
+    vi = data.liMi[i].actInvMotion(data.v[p]);
+    ai = data.liMi[i].actInvMotion(data.a[p]);
+  }
+  if constexpr (J::NV > 0) {
+    const Motion vJ = J::motion(model.axis[i], v.template segment<J::NV>(Tree::idx_v[i]));
+    vi += vJ;
+    ai += crossMotion(vi, vJ);
+    if constexpr (WithAcceleration) ai += J::motion(model.axis[i], a->template segment<J::NV>(Tree::idx_v[i]));
+  }
+  data.v[i] = vi;
+  data.a[i] = ai;
+}
+
 /// Forward pass of placements, velocities and accelerations; WithAcceleration = false is the pass at
 /// v̇ = 0 (the bias accelerations).
 template <bool WithAcceleration, class Tree>
 void fkVelocityAcceleration(const Model<Tree>& model, Data<Tree>& data, const Vec<Tree::NQ>& q,
                             const Vec<Tree::NV>& v, const Vec<Tree::NV>* a) {
   staticFor<Tree::NB>([&](auto I) {
-    constexpr int i = I;
-    using J = typename Tree::template JointAt<i>;
-    constexpr int p = Tree::parents[i];
-    detail::fkPlacement<Tree, i>(model, data, q);
-    Motion vi = Motion::Zero(), ai = Motion::Zero();
-    if constexpr (p >= 0) {
-      vi = data.liMi[i].actInvMotion(data.v[p]);
-      ai = data.liMi[i].actInvMotion(data.a[p]);
-    }
-    if constexpr (J::NV > 0) {
-      const Motion vJ = J::motion(model.axis[i], v.template segment<J::NV>(Tree::idx_v[i]));
-      vi += vJ;
-      ai += crossMotion(vi, vJ);
-      if constexpr (WithAcceleration) ai += J::motion(model.axis[i], a->template segment<J::NV>(Tree::idx_v[i]));
-    }
-    data.v[i] = vi;
-    data.a[i] = ai;
+    detail::fkPlacement<Tree, I>(model, data, q);
+    velocityAccelerationStep<WithAcceleration, Tree, I>(model, data, v, a);
   });
 }
 }  // namespace detail

@@ -11,6 +11,20 @@
 namespace spwbc {
 
 namespace detail {
+/// Backward step of the RNEA for body i: τ_i = S_iᵀ f_i;  f_λ(i) += λ(i)X*_i f_i.
+template <class Tree, int i, class Out>
+SPWBC_INLINE void rneaBackwardStep(const Model<Tree>& model, Data<Tree>& data, Out& tau) {
+  using J = typename Tree::template JointAt<i>;
+  constexpr int p = Tree::parents[i];
+  if constexpr (J::NV > 0) tau.template segment<J::NV>(Tree::idx_v[i]) = J::projectForce(model.axis[i], data.f[i]);
+  if constexpr (p >= 0) data.f[p] += data.liMi[i].actForce(data.f[i]);
+}
+
+/// Net force of a body, f = I a + v ×* I v (Newton-Euler, body frame).
+SPWBC_INLINE Force bodyForce(const Inertia& Y, const Motion& v, const Motion& a) {
+  return Y * a + crossForce(v, Y * v);
+}
+
 template <bool WithVelocity, bool WithAcceleration, class Tree, class Out>
 void rneaImpl(const Model<Tree>& model, Data<Tree>& data, const Vec<Tree::NQ>& q, const Vec<Tree::NV>* v,
               const Vec<Tree::NV>* a, Out& tau) {
@@ -38,19 +52,12 @@ void rneaImpl(const Model<Tree>& model, Data<Tree>& data, const Vec<Tree::NQ>& q
     }
     data.v[i] = vi;
     data.a_gf[i] = ai;
-    const Inertia& Y = model.inertia[i];
     if constexpr (WithVelocity)
-      data.f[i] = Y * ai + crossForce(vi, Y * vi);
+      data.f[i] = bodyForce(model.inertia[i], vi, ai);
     else
-      data.f[i] = Y * ai;
+      data.f[i] = model.inertia[i] * ai;
   });
-  staticForReverse<Tree::NB>([&](auto I) {
-    constexpr int i = I;
-    using J = typename Tree::template JointAt<i>;
-    constexpr int p = Tree::parents[i];
-    if constexpr (J::NV > 0) tau.template segment<J::NV>(Tree::idx_v[i]) = J::projectForce(model.axis[i], data.f[i]);
-    if constexpr (p >= 0) data.f[p] += data.liMi[i].actForce(data.f[i]);
-  });
+  staticForReverse<Tree::NB>([&](auto I) { rneaBackwardStep<Tree, I>(model, data, tau); });
 }
 }  // namespace detail
 

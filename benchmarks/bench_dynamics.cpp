@@ -12,6 +12,7 @@
 
 #include "spwbc/algorithms.hpp"
 #include "spwbc/robots/biped.hpp"
+#include "biped_axis_tree.hpp"  // tests/common: the biped with JointRevoluteX/Y/Z
 
 #ifdef SPWBC_BENCH_MUJOCO
 #include <mujoco/mujoco.h>
@@ -96,6 +97,8 @@ struct Mujoco {
 struct States {
   robots::BipedModel model = robots::makeBipedModel();
   robots::BipedData data;
+  Model<test::BipedAxisTree> axis_model = test::makeBipedAxisModel();
+  Data<test::BipedAxisTree> axis_data;
   std::array<Vec<NQ>, kStates> q;
   std::array<Vec<NV>, kStates> v, a;
 #ifdef SPWBC_BENCH_MUJOCO
@@ -147,15 +150,16 @@ TickOut& tickOut() {
   static TickOut t;
   return t;
 }
-void readTickTerms(States& s) {
+template <class M, class D>
+void readTickTerms(const M& model, const D& data) {
   auto& t = tickOut();
   const int frames[3] = {0, robots::BipedBodies::foot[0], robots::BipedBodies::foot[1]};
   const Vector3 vertex(0.1, 0.04, -0.06);
   for (int f = 0; f < 3; ++f)
-    getFrameJacobian(s.model, s.data, frames[f], SE3(), ReferenceFrame::LocalWorldAligned, t.Jframe[f]);
-  for (int p = 0; p < 8; ++p) getPointJacobian(s.model, s.data, frames[1 + p / 4], vertex, t.Jvert[p]);
+    getFrameJacobian(model, data, frames[f], SE3(), ReferenceFrame::LocalWorldAligned, t.Jframe[f]);
+  for (int p = 0; p < 8; ++p) getPointJacobian(model, data, frames[1 + p / 4], vertex, t.Jvert[p]);
   for (int f = 0; f < 3; ++f)
-    t.dJv[f] = frameBiasAcceleration(s.model, s.data, frames[f], SE3(), ReferenceFrame::LocalWorldAligned);
+    t.dJv[f] = frameBiasAcceleration(model, data, frames[f], SE3(), ReferenceFrame::LocalWorldAligned);
   benchmark::DoNotOptimize(&t);
 }
 }  // namespace
@@ -206,7 +210,7 @@ static void tick_fill_separate(benchmark::State& st) {
     spwbc::crba(s.model, s.data, s.q[k]);
     nonLinearEffects(s.model, s.data, s.q[k], s.v[k]);
     computeBiasAccelerations(s.model, s.data, s.q[k], s.v[k]);
-    readTickTerms(s);
+    readTickTerms(s.model, s.data);
   });
 }
 
@@ -214,11 +218,34 @@ static void tick_fill_separate(benchmark::State& st) {
 static void tick_fill_all_terms(benchmark::State& st) {
   loop(st, [](States& s, std::size_t k) {
     computeAllTerms(s.model, s.data, s.q[k], s.v[k]);
-    readTickTerms(s);
+    readTickTerms(s.model, s.data);
   });
 }
 static void all_terms(benchmark::State& st) {
   loop(st, [](States& s, std::size_t k) { computeAllTerms(s.model, s.data, s.q[k], s.v[k]); });
+}
+
+// The same cases on the biped with axis-typed revolute joints (JointRevoluteX/Y/Z).
+static void axis_jacobians_all_joints(benchmark::State& st) {
+  loop(st, [](States& s, std::size_t k) { computeJointJacobians(s.axis_model, s.axis_data, s.q[k]); });
+}
+static void axis_rnea(benchmark::State& st) {
+  loop(st, [](States& s, std::size_t k) { spwbc::rnea(s.axis_model, s.axis_data, s.q[k], s.v[k], s.a[k]); });
+}
+static void axis_nle(benchmark::State& st) {
+  loop(st, [](States& s, std::size_t k) { nonLinearEffects(s.axis_model, s.axis_data, s.q[k], s.v[k]); });
+}
+static void axis_crba(benchmark::State& st) {
+  loop(st, [](States& s, std::size_t k) { spwbc::crba(s.axis_model, s.axis_data, s.q[k]); });
+}
+static void axis_all_terms(benchmark::State& st) {
+  loop(st, [](States& s, std::size_t k) { computeAllTerms(s.axis_model, s.axis_data, s.q[k], s.v[k]); });
+}
+static void axis_tick_fill_all_terms(benchmark::State& st) {
+  loop(st, [](States& s, std::size_t k) {
+    computeAllTerms(s.axis_model, s.axis_data, s.q[k], s.v[k]);
+    readTickTerms(s.axis_model, s.axis_data);
+  });
 }
 
 BENCHMARK(fk_placements);
@@ -235,6 +262,12 @@ BENCHMARK(com_jacobian);
 BENCHMARK(tick_fill_separate);
 BENCHMARK(all_terms);
 BENCHMARK(tick_fill_all_terms);
+BENCHMARK(axis_jacobians_all_joints);
+BENCHMARK(axis_rnea);
+BENCHMARK(axis_nle);
+BENCHMARK(axis_crba);
+BENCHMARK(axis_all_terms);
+BENCHMARK(axis_tick_fill_all_terms);
 
 namespace {
 /// A spwbc case and the MuJoCo case that does the same work, with the MuJoCo stages it contains.
@@ -253,6 +286,11 @@ constexpr Pair kPairs[] = {
     {"tick_fill_separate", "mj_tick_fill",
      "mj_kinematics + mj_comPos + mj_crb + mj_comVel + mj_rne(0) + 11 mj_jac + mj_rnePostConstraint"},
     {"tick_fill_all_terms", "mj_tick_fill", "as above"},
+    {"axis_jacobians_all_joints", "mj_joint_subspaces", "as jacobians_all_joints"},
+    {"axis_rnea", "mj_rnea", "as rnea"},
+    {"axis_nle", "mj_nle", "as nle"},
+    {"axis_crba", "mj_H", "as crba"},
+    {"axis_tick_fill_all_terms", "mj_tick_fill", "as tick_fill_separate"},
 };
 }  // namespace
 

@@ -18,7 +18,7 @@ template <class Tree, int i>
 inline void jointJacobianColumns(const Model<Tree>& model, Data<Tree>& data) {
   using J = typename Tree::template JointAt<i>;
   if constexpr (J::NV > 0)
-    actMotionBlock(data.oMi[i], J::subspace(model.axis[i]), data.J.template middleCols<J::NV>(Tree::idx_v[i]));
+    worldMotionSubspace<J>(data.oMi[i], model.axis[i], data.J.template middleCols<J::NV>(Tree::idx_v[i]));
 }
 /// data.J from the placements already in data.oMi (computeJointJacobians without the FK pass).
 template <class Tree>

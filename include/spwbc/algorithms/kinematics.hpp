@@ -5,8 +5,10 @@
 ///   λ(i)M_i = M_T,i M_J(q_i)                    (jointPlacement * joint transform)
 ///   v_i = iX_λ(i) v_λ(i) + S_i q̇_i
 ///   a_i = iX_λ(i) a_λ(i) + S_i q̈_i + v_i × S_i q̇_i     (body frame; Ṡ = 0 for our joints)
+/// The per-body actions are the joint-specialised kernels of model/joint_kernels.hpp.
 /// Results: data.liMi, data.oMi, data.v, data.a. Gravity is not included in data.a.
 #include "spwbc/model/data.hpp"
+#include "spwbc/model/joint_kernels.hpp"
 
 namespace spwbc {
 
@@ -23,9 +25,7 @@ inline void fkPlacement(const Model<Tree>& model, Data<Tree>& data, const Vec<Tr
     // M_J is a pure rotation: skip the translation product, and the rotation product when the
     // placement has none (the common case).
     const Matrix3& Rp = P.R;
-    const bool plain = Rp(0, 0) == 1.0 && Rp(1, 1) == 1.0 && Rp(2, 2) == 1.0 && Rp(0, 1) == 0.0 &&
-                       Rp(0, 2) == 0.0 && Rp(1, 2) == 0.0 && Rp(1, 0) == 0.0 && Rp(2, 0) == 0.0 && Rp(2, 1) == 0.0;
-    if (plain) {
+    if (isIdentityRotation(Rp)) {
       J::rotation(model.axis[i], q.template segment<J::NQ>(Tree::idx_q[i]), M.R);
     } else {
       Matrix3 RJ;
@@ -62,7 +62,8 @@ void forwardKinematics(const Model<Tree>& model, Data<Tree>& data, const Vec<Tre
     constexpr int p = Tree::parents[i];
     detail::fkPlacement<Tree, i>(model, data, q);
     Motion vi = Motion::Zero();
-    if constexpr (p >= 0) vi = data.liMi[i].actInvMotion(data.v[p]);
+    if constexpr (p >= 0)
+      vi = detail::childActInvMotion<J>(data.liMi[i], detail::isIdentityRotation(model.jointPlacement[i].R), data.v[p]);
     if constexpr (J::NV > 0) vi += J::motion(model.axis[i], v.template segment<J::NV>(Tree::idx_v[i]));
     data.v[i] = vi;
   });
@@ -79,14 +80,14 @@ SPWBC_INLINE void velocityAccelerationStep(const Model<Tree>& model, Data<Tree>&
   constexpr int p = Tree::parents[i];
   Motion vi = Motion::Zero(), ai = Motion::Zero();
   if constexpr (p >= 0) {
-    vi = data.liMi[i].actInvMotion(data.v[p]);
-    ai = data.liMi[i].actInvMotion(data.a[p]);
+    const bool plain = isIdentityRotation(model.jointPlacement[i].R);
+    vi = childActInvMotion<J>(data.liMi[i], plain, data.v[p]);
+    ai = childActInvMotion<J>(data.liMi[i], plain, data.a[p]);
   }
   if constexpr (J::NV > 0) {
-    const Motion vJ = J::motion(model.axis[i], v.template segment<J::NV>(Tree::idx_v[i]));
-    vi += vJ;
-    ai += crossMotion(vi, vJ);
-    if constexpr (WithAcceleration) ai += J::motion(model.axis[i], a->template segment<J::NV>(Tree::idx_v[i]));
+    addJointMotion<J>(model.axis[i], v.template segment<J::NV>(Tree::idx_v[i]), vi, ai);
+    if constexpr (WithAcceleration)
+      addJointAcceleration<J>(model.axis[i], a->template segment<J::NV>(Tree::idx_v[i]), ai);
   }
   data.v[i] = vi;
   data.a[i] = ai;

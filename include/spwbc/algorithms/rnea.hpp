@@ -17,7 +17,8 @@ SPWBC_INLINE void rneaBackwardStep(const Model<Tree>& model, Data<Tree>& data, O
   using J = typename Tree::template JointAt<i>;
   constexpr int p = Tree::parents[i];
   if constexpr (J::NV > 0) tau.template segment<J::NV>(Tree::idx_v[i]) = J::projectForce(model.axis[i], data.f[i]);
-  if constexpr (p >= 0) data.f[p] += data.liMi[i].actForce(data.f[i]);
+  if constexpr (p >= 0)
+    data.f[p] += childActForce<J>(data.liMi[i], isIdentityRotation(model.jointPlacement[i].R), data.f[i]);
 }
 
 /// Net force of a body, f = I a + v ×* I v (Newton-Euler, body frame).
@@ -35,20 +36,18 @@ void rneaImpl(const Model<Tree>& model, Data<Tree>& data, const Vec<Tree::NQ>& q
     using J = typename Tree::template JointAt<i>;
     constexpr int p = Tree::parents[i];
     detail::fkPlacement<Tree, i, false>(model, data, q);
+    const bool plain = isIdentityRotation(model.jointPlacement[i].R);
     Motion vi = Motion::Zero(), ai;
     if constexpr (p >= 0) {
-      if constexpr (WithVelocity) vi = data.liMi[i].actInvMotion(data.v[p]);
-      ai = data.liMi[i].actInvMotion(data.a_gf[p]);
+      if constexpr (WithVelocity) vi = childActInvMotion<J>(data.liMi[i], plain, data.v[p]);
+      ai = childActInvMotion<J>(data.liMi[i], plain, data.a_gf[p]);
     } else {
-      ai = data.liMi[i].actInvMotion(a0);
+      ai = childActInvMotion<J>(data.liMi[i], plain, a0);
     }
     if constexpr (J::NV > 0) {
-      if constexpr (WithVelocity) {
-        const Motion vJ = J::motion(model.axis[i], v->template segment<J::NV>(Tree::idx_v[i]));
-        vi += vJ;
-        ai += crossMotion(vi, vJ);
-      }
-      if constexpr (WithAcceleration) ai += J::motion(model.axis[i], a->template segment<J::NV>(Tree::idx_v[i]));
+      if constexpr (WithVelocity) addJointMotion<J>(model.axis[i], v->template segment<J::NV>(Tree::idx_v[i]), vi, ai);
+      if constexpr (WithAcceleration)
+        addJointAcceleration<J>(model.axis[i], a->template segment<J::NV>(Tree::idx_v[i]), ai);
     }
     data.v[i] = vi;
     data.a_gf[i] = ai;

@@ -6,15 +6,19 @@
 ///   subspace(axis)                  the 6×NV motion subspace S (child frame)
 ///   projectForce(axis, F)           Sᵀ F for a 6×k block of forces
 ///   integrate / difference / neutral / normalize    Lie-group operations on the joint's q
-/// S is constant in the child frame for every joint here, so the joint bias cJ = Ṡ qd is zero.
+/// S is constant in the child frame for every joint here, so the joint bias cJ = Ṡ qd is zero
+/// (JointModel below states the interface; a joint with Ṡ ≠ 0 declares constant_subspace = false).
 ///
 /// Configuration and velocity layouts:
 ///   JointRevolute:  q = [angle],                          v = [rate]           (about `axis`)
+///   JointRevoluteX/Y/Z: as JointRevolute, about the joint frame's x / y / z axis (compile time)
 ///   JointSpherical: q = [qx qy qz qw] (Eigen order),      v = omega (child frame)
 ///   JointFreeFlyer: q = [px py pz qx qy qz qw] (world),   v = [omega; v] in the child (body)
 ///                   frame, v = R^T d/dt p. MuJoCo uses [R v; omega] and (w,x,y,z): see
 ///                   docs/conventions.md.
 ///   JointFixed:     nq = nv = 0.
+#include <concepts>
+
 #include "spwbc/spatial.hpp"
 
 namespace spwbc {
@@ -99,6 +103,52 @@ struct JointRevolute {
   template <class Out>
   static void normalize(const Eigen::MatrixBase<Out>&) {}
 };
+
+/// Revolute joint about coordinate axis `Axis` (0 = x, 1 = y, 2 = z) of the joint frame, known at
+/// compile time: the rotation needs one sincos and no axis test, S = e_Axis, Sᵀ f = f[Axis], and
+/// the algorithms' placement, velocity and force steps use the structure of M_J(q) (see
+/// model/joint_kernels.hpp). Model::axis of such a body holds Vector3::Unit(Axis) (set by Model's
+/// constructor); the axis argument of the functions below is ignored. Same q, v layout as
+/// JointRevolute, and the same kind, so code that switches on JointKind treats both alike.
+template <int Axis>
+struct JointRevoluteAxis : JointRevolute {
+  static_assert(Axis >= 0 && Axis < 3, "Axis is 0 (x), 1 (y) or 2 (z)");
+  static constexpr int axis_index = Axis;
+  static Vector3 unitAxis() { return Vector3::Unit(Axis); }
+
+  template <class Q>
+  static SE3 transform(const Vector3& axis, const Eigen::MatrixBase<Q>& q) {
+    SE3 M;
+    rotation(axis, q, M.R);
+    return M;
+  }
+  /// R = exp(q [e_Axis]x): identity on the Axis row/column, [c -s; s c] on the other two (cyclic order).
+  template <class Q>
+  static void rotation(const Vector3&, const Eigen::MatrixBase<Q>& q, Matrix3& R) {
+    constexpr int a = (Axis + 1) % 3, b = (Axis + 2) % 3;
+    const Scalar c = std::cos(q[0]), s = std::sin(q[0]);  // one sincos
+    R.setZero();
+    R(Axis, Axis) = 1;
+    R(a, a) = c;
+    R(a, b) = -s;
+    R(b, a) = s;
+    R(b, b) = c;
+  }
+  template <class V>
+  static Motion motion(const Vector3&, const Eigen::MatrixBase<V>& qd) {
+    Motion m = Motion::Zero();
+    m[Axis] = qd[0];
+    return m;
+  }
+  static Mat<6, 1> subspace(const Vector3&) { return Mat<6, 1>::Unit(Axis); }
+  template <class F>
+  static Eigen::Matrix<Scalar, 1, F::ColsAtCompileTime> projectForce(const Vector3&, const Eigen::MatrixBase<F>& f) {
+    return f.row(Axis);
+  }
+};
+using JointRevoluteX = JointRevoluteAxis<0>;
+using JointRevoluteY = JointRevoluteAxis<1>;
+using JointRevoluteZ = JointRevoluteAxis<2>;
 
 namespace detail {
 template <class Q>
@@ -234,5 +284,45 @@ struct JointFixed {
   template <class Out>
   static void normalize(const Eigen::MatrixBase<Out>&) {}
 };
+
+/// Whether J's motion subspace is constant in the child frame (Ṡ = 0, joint bias cJ = 0). Joints
+/// declare `static constexpr bool constant_subspace = false` otherwise; the algorithms then need
+/// the joint's per-tick data (S(q), cJ) and reject such joints at compile time until they have it.
+template <class J>
+constexpr bool hasConstantSubspace() {
+  if constexpr (requires { J::constant_subspace; }) return J::constant_subspace;
+  else return true;
+}
+
+/// Per-joint data of joint type J: what a joint computes from its q once per tick and the
+/// algorithms reuse. Empty for the joints here (their S is constant and their M_J(q) lives in
+/// Data::liMi); a joint with Ṡ ≠ 0 specialises it (S(q), cJ).
+template <class J>
+struct JointData {};
+
+/// The interface every joint type provides (the algorithms use nothing else): sizes, kind, the
+/// placement M_J(q), S q̇, S, Sᵀ F and the Lie-group operations on its q.
+template <class J>
+concept JointModel = requires(const Vector3& axis, const Vec<J::NQ>& q, const Vec<J::NV>& qd, const Mat<6, 2>& F,
+                              Vec<J::NQ>& qout, Vec<J::NV>& vout) {
+  { J::kind } -> std::convertible_to<JointKind>;
+  { J::NQ } -> std::convertible_to<int>;
+  { J::NV } -> std::convertible_to<int>;
+  { J::transform(axis, q) } -> std::convertible_to<SE3>;
+  { J::motion(axis, qd) } -> std::convertible_to<Motion>;
+  { J::subspace(axis) } -> std::convertible_to<Mat<6, J::NV>>;
+  { J::projectForce(axis, F) } -> std::convertible_to<Mat<J::NV, 2>>;
+  J::integrate(q, qd, qout);
+  J::difference(q, q, vout);
+  J::neutral(qout);
+  J::normalize(qout);
+};
+/// A revolute joint whose axis is a compile-time coordinate axis (JointRevoluteX/Y/Z).
+template <class J>
+concept AxisAlignedJoint = JointModel<J> && requires { J::axis_index; };
+
+static_assert(JointModel<JointRevolute> && JointModel<JointRevoluteX> && JointModel<JointSpherical> &&
+              JointModel<JointFreeFlyer> && JointModel<JointFixed>);
+static_assert(AxisAlignedJoint<JointRevoluteZ> && !AxisAlignedJoint<JointRevolute>);
 
 }  // namespace spwbc

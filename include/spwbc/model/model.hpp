@@ -36,6 +36,10 @@ struct Model {
 
   Model() {
     for (auto& a : axis) a = Vector3::UnitZ();
+    staticFor<NB>([&](auto I) {  // axis-typed revolute joints: their axis
+      if constexpr (AxisAlignedJoint<typename Tree::template JointAt<I>>)
+        axis[std::size_t(I)] = Tree::template JointAt<I>::unitAxis();
+    });
     for (auto& n : names) n = "";
   }
 
@@ -44,6 +48,16 @@ struct Model {
     for (int i = 0; i < NB; ++i)
       if (std::strcmp(names[std::size_t(i)], name) == 0) return i;
     return -1;
+  }
+  /// Whether every axis-typed revolute joint (JointRevoluteX/Y/Z) has Model::axis equal to its
+  /// type's axis (the MJCF writer and other readers of Model::axis rely on it).
+  bool axesMatchJointTypes() const {
+    bool ok = true;
+    staticFor<NB>([&](auto I) {
+      if constexpr (AxisAlignedJoint<typename Tree::template JointAt<I>>)
+        ok = ok && axis[std::size_t(I)] == Tree::template JointAt<I>::unitAxis();
+    });
+    return ok;
   }
   /// Sum of all body masses.
   Scalar totalMass() const {

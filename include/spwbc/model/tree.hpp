@@ -39,6 +39,8 @@ constexpr const char* to_string(Mechanism m) { return m == Mechanism::Serial ? "
 /// One body of the tree and the joint that connects it to body `Parent` (-1: the world).
 template <class J, int Parent, Actuation A = Actuation::Actuated, Mechanism M = Mechanism::Serial>
 struct Link {
+  static_assert(JointModel<J>, "a Link's joint type must model JointModel (model/joints.hpp)");
+  static_assert(hasConstantSubspace<J>(), "joints with a configuration-dependent S are not supported yet");
   using Joint = J;
   static constexpr int parent = Parent;
   static constexpr Actuation actuation = A;

@@ -9,6 +9,7 @@
 #include <map>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "spwbc/algorithms.hpp"
 #include "spwbc/robots/biped.hpp"
@@ -127,6 +128,15 @@ States& S() {
   static States s;
   return s;
 }
+
+/// Every case, so that main can fix their iteration counts.
+std::vector<benchmark::internal::Benchmark*>& registry() {
+  static std::vector<benchmark::internal::Benchmark*> r;
+  return r;
+}
+#define SPWBC_BENCHMARK(fn)                                          \
+  [[maybe_unused]] static benchmark::internal::Benchmark* const reg_##fn = \
+      registry().emplace_back(benchmark::RegisterBenchmark(#fn, fn))
 
 template <class F>
 void loop(benchmark::State& st, F&& f) {
@@ -248,26 +258,26 @@ static void axis_tick_fill_all_terms(benchmark::State& st) {
   });
 }
 
-BENCHMARK(fk_placements);
-BENCHMARK(fk_pos_vel_acc);
-BENCHMARK(jacobians_all_joints);
-BENCHMARK(jacobian_frame_foot);
-BENCHMARK(jdotv_all_bodies);
-BENCHMARK(rnea);
-BENCHMARK(nle);
-BENCHMARK(gravity);
-BENCHMARK(crba);
-BENCHMARK(com);
-BENCHMARK(com_jacobian);
-BENCHMARK(tick_fill_separate);
-BENCHMARK(all_terms);
-BENCHMARK(tick_fill_all_terms);
-BENCHMARK(axis_jacobians_all_joints);
-BENCHMARK(axis_rnea);
-BENCHMARK(axis_nle);
-BENCHMARK(axis_crba);
-BENCHMARK(axis_all_terms);
-BENCHMARK(axis_tick_fill_all_terms);
+SPWBC_BENCHMARK(fk_placements);
+SPWBC_BENCHMARK(fk_pos_vel_acc);
+SPWBC_BENCHMARK(jacobians_all_joints);
+SPWBC_BENCHMARK(jacobian_frame_foot);
+SPWBC_BENCHMARK(jdotv_all_bodies);
+SPWBC_BENCHMARK(rnea);
+SPWBC_BENCHMARK(nle);
+SPWBC_BENCHMARK(gravity);
+SPWBC_BENCHMARK(crba);
+SPWBC_BENCHMARK(com);
+SPWBC_BENCHMARK(com_jacobian);
+SPWBC_BENCHMARK(tick_fill_separate);
+SPWBC_BENCHMARK(all_terms);
+SPWBC_BENCHMARK(tick_fill_all_terms);
+SPWBC_BENCHMARK(axis_jacobians_all_joints);
+SPWBC_BENCHMARK(axis_rnea);
+SPWBC_BENCHMARK(axis_nle);
+SPWBC_BENCHMARK(axis_crba);
+SPWBC_BENCHMARK(axis_all_terms);
+SPWBC_BENCHMARK(axis_tick_fill_all_terms);
 
 namespace {
 /// A spwbc case and the MuJoCo case that does the same work, with the MuJoCo stages it contains.
@@ -378,13 +388,13 @@ static void mj_tick_fill(benchmark::State& st) {
     mj_rnePostConstraint(m, d);
   });
 }
-BENCHMARK(mj_placements);
-BENCHMARK(mj_joint_subspaces);
-BENCHMARK(mj_jac_foot);
-BENCHMARK(mj_rnea);
-BENCHMARK(mj_nle);
-BENCHMARK(mj_H);
-BENCHMARK(mj_tick_fill);
+SPWBC_BENCHMARK(mj_placements);
+SPWBC_BENCHMARK(mj_joint_subspaces);
+SPWBC_BENCHMARK(mj_jac_foot);
+SPWBC_BENCHMARK(mj_rnea);
+SPWBC_BENCHMARK(mj_nle);
+SPWBC_BENCHMARK(mj_H);
+SPWBC_BENCHMARK(mj_tick_fill);
 #endif
 
 namespace {
@@ -427,8 +437,21 @@ class RatioReporter : public benchmark::ConsoleReporter {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // --spwbc_iterations=N: run every case for exactly N iterations (instruction profiles:
+  // callgrind's count divided by N is the per-call count).
+  long iterations = 0;
+  int kept = 1;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg.rfind("--spwbc_iterations=", 0) == 0) iterations = std::stol(arg.substr(19));
+    else argv[kept++] = argv[i];
+  }
+  argc = kept;
+  if (iterations > 0)
+    for (auto* b : registry()) b->Iterations(iterations);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  S();  // build the states (and load MuJoCo) before any case runs, outside every case's profile
   RatioReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();

@@ -11,6 +11,12 @@
 #else
 #define SPWBC_INLINE inline
 #endif
+/// The small spatial kernels (motion/force actions, cross products, inertia products) are
+/// force-inlined into the per-body steps (docs/benchmarks.md: code size); -DSPWBC_KERNEL_INLINE=inline
+/// leaves the choice to the compiler.
+#ifndef SPWBC_KERNEL_INLINE
+#define SPWBC_KERNEL_INLINE SPWBC_INLINE
+#endif
 
 namespace spwbc {
 

@@ -33,8 +33,18 @@ using namespace spwbc;
   nonLinearEffects(model, data, q, v);
   computeGeneralizedGravity(model, data, q);
   crba(model, data, q);
+  computeAllTerms(model, data, q, v);
+  // The axis-typed revolute joints and their kernels.
+  using AxisTree = Tree<Link<JointFreeFlyer, -1, Actuation::Unactuated>, Link<JointRevoluteX, 0>,
+                        Link<JointRevoluteY, 1>, Link<JointRevoluteZ, 2>, Link<JointSpherical, 3>>;
+  static const Model<AxisTree> axis_model;
+  static Data<AxisTree> axis_data;
+  const Vec<AxisTree::NQ> qa = neutral(axis_model);
+  const Vec<AxisTree::NV> va = Vec<AxisTree::NV>::Constant(0.1);
+  computeAllTerms(axis_model, axis_data, qa, va);
+  rnea(axis_model, axis_data, qa, va, va);
   const Vector3 c = jacobianCenterOfMass(model, data, q);
-  return J.sum() + b.sum() + c.sum() + data.M.sum() + dv.sum();
+  return J.sum() + b.sum() + c.sum() + data.M.sum() + dv.sum() + axis_data.M.sum();
 }
 [[maybe_unused]] double instantiateController() {
   // the RD-WBC task stack and HQP of one phase (one instantiation keeps this test's compile short;

@@ -5,7 +5,7 @@
 /// motion subspaces J_i = oX_i S_i and the inertias I^c_i expressed in the world frame, composite
 /// inertias are plain sums and every block is a product of small fixed-size matrices:
 ///   I^c_i = oI_i + Σ_children I^c_c;   F_i = I^c_i J_i;   H_ji = J_jᵀ F_i  for j ∈ ancestors(i) ∪ {i}.
-/// The ancestor walk is unrolled at compile time. Side results: data.oMi, data.liMi, data.J (the
+/// The bodies are unrolled at compile time; each body's ancestor DoFs are a compile-time list. Side results: data.oMi, data.liMi, data.J (the
 /// World-frame joint Jacobians, as computeJointJacobians) and data.Ycrb (world frame).
 /// Entries of DoFs on different branches are structural zeros: they are zero from Data's
 /// construction and never written.
@@ -14,17 +14,30 @@
 namespace spwbc {
 
 namespace detail {
-template <class Tree, int i, int j, int NVI>
+/// The velocity indices of the proper ancestors of body i (the DoFs k < idx_v[i] that move it).
+template <class Tree, int i>
+constexpr auto ancestorDofs() {
+  constexpr int n = [] {
+    int c = 0;
+    for (int k = 0; k < Tree::idx_v[i]; ++k) c += Tree::support[i][std::size_t(k)] ? 1 : 0;
+    return c;
+  }();
+  std::array<int, std::size_t(n)> r{};
+  std::size_t c = 0;
+  for (int k = 0; k < Tree::idx_v[i]; ++k)
+    if (Tree::support[i][std::size_t(k)]) r[c++] = k;
+  return r;
+}
+/// H_ki = J_kᵀ F_i (and H_ik) for every ancestor DoF k of body i: a loop over a compile-time index
+/// list rather than an unrolled walk, so the code grows with the number of bodies, not with the
+/// sum of their depths.
+template <class Tree, int i, int NVI>
 inline void crbaAncestors(Data<Tree>& data, const Mat<6, NVI>& F) {
-  constexpr int p = Tree::parents[j];
-  if constexpr (p >= 0) {
-    constexpr int NVP = Tree::nvs[p];
-    if constexpr (NVP > 0) {
-      const Mat<NVP, NVI> blk = data.J.template middleCols<NVP>(Tree::idx_v[p]).transpose() * F;
-      data.M.template block<NVP, NVI>(Tree::idx_v[p], Tree::idx_v[i]) = blk;
-      data.M.template block<NVI, NVP>(Tree::idx_v[i], Tree::idx_v[p]) = blk.transpose();
-    }
-    crbaAncestors<Tree, i, p, NVI>(data, F);
+  static constexpr auto dofs = ancestorDofs<Tree, i>();
+  for (const int k : dofs) {
+    const Mat<1, NVI> row = data.J.col(k).transpose() * F;
+    data.M.template block<1, NVI>(k, Tree::idx_v[i]) = row;
+    data.M.template block<NVI, 1>(Tree::idx_v[i], k) = row.transpose();
   }
 }
 }  // namespace detail
@@ -50,7 +63,7 @@ inline void crbaBackwardStep(Data<Tree>& data) {
       const Mat<J::NV, J::NV> Hii = Ji.transpose() * F;
       data.M.template block<J::NV, J::NV>(Tree::idx_v[i], Tree::idx_v[i]) = 0.5 * (Hii + Hii.transpose());
     }
-    crbaAncestors<Tree, i, i, J::NV>(data, F);
+    crbaAncestors<Tree, i, J::NV>(data, F);
   }
   if constexpr (p >= 0) data.Ycrb[p] += data.Ycrb[i];
 }

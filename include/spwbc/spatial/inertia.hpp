@@ -25,7 +25,7 @@ struct Inertia {
   /// Rotational inertia about the centre of mass.
   Matrix3 inertiaAboutCom() const { return m > 0 ? Matrix3(I + skewSquare(h, h) / m) : I; }
 
-  Inertia& operator+=(const Inertia& o) {
+  SPWBC_KERNEL_INLINE Inertia& operator+=(const Inertia& o) {
     m += o.m;
     h += o.h;
     I += o.I;
@@ -38,7 +38,7 @@ struct Inertia {
   }
 
   /// Momentum f = I_O v = [I_o w + h × v_lin; m v_lin - h × w].
-  Force operator*(const Motion& v) const {
+  SPWBC_KERNEL_INLINE Force operator*(const Motion& v) const {
     const Scalar w0 = v[0], w1 = v[1], w2 = v[2], u0 = v[3], u1 = v[4], u2 = v[5];
     Force f;
     f[0] = I(0, 0) * w0 + I(0, 1) * w1 + I(0, 2) * w2 + (h[1] * u2 - h[2] * u1);

@@ -16,7 +16,7 @@ inline auto angular(const Vector6& x) { return x.template head<3>(); }
 inline auto linear(const Vector6& x) { return x.template tail<3>(); }
 
 /// Motion cross product m1 ×m2 = [w1 × w2; w1 × v2 + v1 × w2]   (Featherstone crm(m1) m2).
-inline Motion crossMotion(const Motion& a, const Motion& b) {
+SPWBC_KERNEL_INLINE Motion crossMotion(const Motion& a, const Motion& b) {
   Motion r;
   r[0] = a[1] * b[2] - a[2] * b[1];
   r[1] = a[2] * b[0] - a[0] * b[2];
@@ -28,7 +28,7 @@ inline Motion crossMotion(const Motion& a, const Motion& b) {
 }
 
 /// Force cross product m ×* f = [w × n + v × f; w × f]   (Featherstone crf(m) f = -crm(m)ᵀ f).
-inline Force crossForce(const Motion& a, const Force& f) {
+SPWBC_KERNEL_INLINE Force crossForce(const Motion& a, const Force& f) {
   Force r;
   r[0] = a[1] * f[2] - a[2] * f[1] + a[4] * f[5] - a[5] * f[4];
   r[1] = a[2] * f[0] - a[0] * f[2] + a[5] * f[3] - a[3] * f[5];

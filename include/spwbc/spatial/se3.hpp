@@ -17,7 +17,7 @@ struct SE3 {
   static SE3 Identity() { return SE3(); }
 
   /// Composition aMc = aMb * bMc.
-  SE3 operator*(const SE3& b) const { return SE3(R * b.R, R * b.p + p); }
+  SPWBC_KERNEL_INLINE SE3 operator*(const SE3& b) const { return SE3(R * b.R, R * b.p + p); }
   SE3 inverse() const { return SE3(R.transpose(), -(R.transpose() * p)); }
   /// bMa^-1 * bMc computed without forming the inverse: this^-1 * b.
   SE3 actInv(const SE3& b) const { return SE3(R.transpose() * b.R, R.transpose() * (b.p - p)); }
@@ -26,7 +26,7 @@ struct SE3 {
   Vector3 actInvPoint(const Vector3& x) const { return R.transpose() * (x - p); }
 
   /// aXb m: motion from frame b to frame a.
-  Motion actMotion(const Motion& m) const {
+  SPWBC_KERNEL_INLINE Motion actMotion(const Motion& m) const {
     Motion r;
     r.head<3>().noalias() = R * m.head<3>();
     r.tail<3>().noalias() = R * m.tail<3>();
@@ -34,7 +34,7 @@ struct SE3 {
     return r;
   }
   /// bXa m: motion from frame a to frame b: [Rᵀ w; Rᵀ (v - p × w)].
-  Motion actInvMotion(const Motion& m) const {
+  SPWBC_KERNEL_INLINE Motion actInvMotion(const Motion& m) const {
     const Scalar w0 = m[0], w1 = m[1], w2 = m[2];
     const Scalar t0 = m[3] - (p[1] * w2 - p[2] * w1);
     const Scalar t1 = m[4] - (p[2] * w0 - p[0] * w2);
@@ -49,7 +49,7 @@ struct SE3 {
     return r;
   }
   /// aXb* f: force from frame b to frame a: [R n + p × (R f); R f].
-  Force actForce(const Force& f) const {
+  SPWBC_KERNEL_INLINE Force actForce(const Force& f) const {
     const Scalar f0 = R(0, 0) * f[3] + R(0, 1) * f[4] + R(0, 2) * f[5];
     const Scalar f1 = R(1, 0) * f[3] + R(1, 1) * f[4] + R(1, 2) * f[5];
     const Scalar f2 = R(2, 0) * f[3] + R(2, 1) * f[4] + R(2, 2) * f[5];

@@ -24,3 +24,10 @@ if(TARGET bench_rd_vs_fd)
     set_target_properties(bench_rd_vs_fd PROPERTIES EXCLUDE_FROM_ALL ON)
   endif()
 endif()
+# bench_dynamics times MuJoCo's corresponding stages side by side when MuJoCo is available.
+if(TARGET mujoco::mujoco)
+  target_link_libraries(bench_dynamics PRIVATE mujoco::mujoco)
+  target_compile_definitions(bench_dynamics PRIVATE SPWBC_BENCH_MUJOCO SPWBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
+# bench_dynamics also times the biped with axis-typed joints (tests/common/biped_axis_tree.hpp).
+target_include_directories(bench_dynamics PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)

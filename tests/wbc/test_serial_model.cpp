@@ -41,7 +41,8 @@ TEST(SerialModel, MechanismJacobianMatchesTheClosedFormAnkle) {
       const Eigen::Matrix<Scalar, 2, 1> th(q[BipedAnkleIndex::q_motor_a(s)], q[BipedAnkleIndex::q_motor_b(s)]);
       ASSERT_TRUE(cf[s].jacobian(q[BipedAnkleIndex::q_pitch(s)], q[BipedAnkleIndex::q_roll(s)], th, J));
       err.add((map.M.block<2, 2>(2 * s, 2 * s) - J).norm() / J.norm());
-      EXPECT_LT(map.M.block<2, 2>(2 * s, 2 * (1 - s)).norm(), 1e-12);  // the ankles are decoupled
+      const Scalar cross = map.M.block<2, 2>(2 * s, 2 * (1 - s)).norm();  // the ankles are decoupled
+      EXPECT_LT(cross, 1e-12);
       Eigen::Matrix<Scalar, 2, 1> ref;
       ASSERT_TRUE(cf[s].motorTorques(q[BipedAnkleIndex::q_pitch(s)], q[BipedAnkleIndex::q_roll(s)], th,
                                      ts.segment<2>(2 * s), ref));

@@ -10,6 +10,7 @@
 /// [ (p_v − o_c) × β_j ; β_j ], so that J_cᵀ f = J_oᵀ W_c λ with J_o the frame's 6-row Jacobian.
 #include <array>
 
+#include "spwbc/algorithms/all_terms.hpp"
 #include "spwbc/algorithms/bias_acceleration.hpp"
 #include "spwbc/algorithms/center_of_mass.hpp"
 #include "spwbc/algorithms/crba.hpp"
@@ -51,7 +52,7 @@ struct WbcKinematics {
   }
 };
 
-/// Fills k from (q, v): H, C + g, the frames (pose, twist, Jacobian, J̇v) of the bodies
+/// Fills k from (q, v) with one computeAllTerms pass: H, C + g, the frames (pose, twist, Jacobian, J̇v) of the bodies
 /// frame_body with placements params.frame_placement, the contact wrench maps, and the CoM terms
 /// if `com`. Leaves data.oMi / data.J at q and data.v / data.a at (q, v, v̇ = 0) for the loops.
 template <class D, class Tree, class Kin>
@@ -61,7 +62,9 @@ void computeWbcKinematics(const Model<Tree>& model, Data<Tree>& data, const Vec<
   using Contacts = typename D::Contacts;
   k.q = q;
   k.v = v;
-  k.H = crba(model, data, q);  // also data.oMi, data.J
+  computeAllTerms(model, data, q, v);  // one pass: oMi, J, v, a (v̇ = 0), C + g, H
+  k.H = data.M;
+  k.nle = data.nle;
   for (int f = 0; f < D::Frames::N; ++f) {
     const auto fs = std::size_t(f);
     getFrameJacobian(model, data, frame_body[fs], params.frame_placement[fs], ReferenceFrame::LocalWorldAligned, k.J[fs]);
@@ -78,8 +81,6 @@ void computeWbcKinematics(const Model<Tree>& model, Data<Tree>& data, const Vec<
     }
     k.com_vel = k.Jcom * v;
   }
-  k.nle = nonLinearEffects(model, data, q, v);
-  computeBiasAccelerations(model, data, q, v);
   for (int f = 0; f < D::Frames::N; ++f) {
     const auto fs = std::size_t(f);
     k.dJv[fs] = frameBiasAcceleration(model, data, frame_body[fs], params.frame_placement[fs], ReferenceFrame::LocalWorldAligned);

@@ -33,7 +33,7 @@ spwbc_add_mjcf_generator(humanoid)
 
 # Offline re-solve of a recorded HQP tick (tools/hqp_replay.hpp) with the reference eq. 11 solver.
 add_executable(spwbc_hqp_replay hqp_replay.cpp)
-target_include_directories(spwbc_hqp_replay PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/qp)
+target_include_directories(spwbc_hqp_replay PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(spwbc_hqp_replay PRIVATE spwbc::spwbc)
 target_compile_options(spwbc_hqp_replay PRIVATE ${SPWBC_WARNINGS})
 

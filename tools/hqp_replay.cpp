@@ -1,5 +1,5 @@
 // spwbc_hqp_replay <file>: re-solves a recorded HQP (tools/hqp_replay.hpp) offline with the
-// independent reference implementation of eq. 11 (tests/qp/reference_hqp.hpp: explicit slacks,
+// independent reference implementation of eq. 11 (tools/reference_hqp.hpp: explicit slacks,
 // SVD null spaces, primal active set) and compares it with the recorded solution.
 // Exit code 0 when both agree to --tol (default 1e-6, relative) and the bounds hold.
 #include <cstdio>

@@ -2,7 +2,7 @@
 add_executable(test_wbc test_wbc.cpp test_wbc_nomalloc.cpp test_wbc_replay.cpp test_torque_conversion.cpp test_serial_model.cpp
   controllers_biped.cpp test_humanoid_wbc.cpp controllers_humanoid.cpp)
 target_link_libraries(test_wbc PRIVATE spwbc_test_common)
-target_include_directories(test_wbc PRIVATE ${PROJECT_SOURCE_DIR}/tools ${PROJECT_SOURCE_DIR}/tests/qp)
+target_include_directories(test_wbc PRIVATE ${PROJECT_SOURCE_DIR}/tools)
 add_test(NAME test_wbc COMMAND test_wbc --gtest_filter=-NoMalloc.*)
 set_tests_properties(test_wbc PROPERTIES LABELS unit TIMEOUT 900)
 add_test(NAME test_wbc_nomalloc COMMAND test_wbc --gtest_filter=NoMalloc.*)

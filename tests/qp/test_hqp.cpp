@@ -294,3 +294,172 @@ TEST(Hqp, DynamicStorageMatchesFixed) {
   }
   EXPECT_LT(worst.value(), 1e-9);
 }
+
+// Level 0 with inequality rows only leaves xi* != 0 and Z = I: level 1 must bound xi* + z, not z.
+// x0 + x1 >= 1 gives xi* = (0.5, 0.5) (smallest step); the task x0 = 1 of level 1 then stops at
+// the hard bound x0 <= 0.6 (a shift error would return x0 = 1.0).
+TEST(Hqp, BoundsBelowAnInequalityOnlyLevel) {
+  static Hqp<2, Level<0, 1>, Level<1, 0>> h;
+  h.level<0>().D << 1.0, 1.0;
+  h.level<0>().lo << 1.0;
+  h.level<0>().hi << kInf;
+  h.level<1>().A << 1.0, 0.0;
+  h.level<1>().b << 1.0;
+  h.lb.setConstant(-kInf);
+  h.ub << 0.6, kInf;
+  for (bool warm : {false, true, true}) {
+    ASSERT_EQ(h.solve(warm), QpStatus::Optimal);
+    EXPECT_NEAR(h.solution()(0), 0.6, 1e-9);
+    // level 0 is min 1/2 r^2 + 1/2 eps ||z||^2: r = O(eps) (measured 5e-9 with eps = 1e-8)
+    EXPECT_GE(h.solution()(0) + h.solution()(1), 1.0 - 1e-7);
+    EXPECT_NEAR(h.level<0>().slack(0), 0.0, 1e-7);
+  }
+}
+
+namespace {
+// WBC-like random HQP, feasible by construction: xi = [accelerations (12), forces (12)], level 0:
+// 6 "dynamics" equalities + 12 two-sided "torque" rows around a feasible point, forces in
+// [0, fmax] as hard bounds; level 1: 10 task rows of rank 6 (dependent rows, as real task stacks);
+// level 2: 22 rows of rank 18 (force tracking + regularisation-like rows).
+constexpr int kW = 24;
+using Hw = Hqp<kW, Level<6, 12>, Level<10, 0>, Level<22, 0>>;
+
+void randomWbcLike(Hw& h, std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0), pos(0.0, 1.0);
+  Eigen::VectorXd xf(kW);
+  for (int j = 0; j < 12; ++j) xf(j) = 3.0 * u(rng);
+  for (int j = 12; j < kW; ++j) xf(j) = pos(rng) < 0.3 ? 0.0 : 100.0 * pos(rng);  // some forces at 0
+  auto& L0 = h.level<0>();
+  L0.A = Eigen::MatrixXd::NullaryExpr(6, kW, [&] { return u(rng); });
+  L0.A.rightCols(12) *= 0.01;  // forces ~100x accelerations: badly scaled columns
+  L0.b = L0.A * xf;
+  L0.D = Eigen::MatrixXd::NullaryExpr(12, kW, [&] { return 10.0 * u(rng); });
+  const Eigen::VectorXd tau = L0.D * xf;
+  for (int t = 0; t < 12; ++t) {
+    const double w = pos(rng) < 0.3 ? 0.0 : 20.0 * pos(rng);  // some limits active at xf
+    L0.lo(t) = tau(t) - w;
+    L0.hi(t) = tau(t) + 20.0 * pos(rng);
+  }
+  auto lowRank = [&](int rows, int rank) {
+    const Eigen::MatrixXd U = Eigen::MatrixXd::NullaryExpr(rows, rank, [&] { return u(rng); });
+    const Eigen::MatrixXd V = Eigen::MatrixXd::NullaryExpr(rank, kW, [&] { return u(rng); });
+    return Eigen::MatrixXd(U * V);
+  };
+  h.level<1>().A = lowRank(10, 6);
+  h.level<1>().b = Eigen::VectorXd::NullaryExpr(10, [&] { return 5.0 * u(rng); });  // conflicting tasks
+  h.level<2>().A = lowRank(22, 18);
+  h.level<2>().b = Eigen::VectorXd::NullaryExpr(22, [&] { return 50.0 * u(rng); });
+  h.lb.head(12).setConstant(-kInf);
+  h.ub.head(12).setConstant(kInf);
+  h.lb.tail(12).setZero();
+  h.ub.tail(12).setConstant(250.0);
+}
+
+// Sum over levels of the level objective 1/2||A_i xi - b_i||^2 + 1/2||r_i||^2, per level.
+Eigen::Vector3d levelObjectives(const Hw& h) {
+  const Eigen::VectorXd x = h.solution();
+  Eigen::Vector3d f;
+  f(0) = 0.5 * (h.level<0>().A * x - h.level<0>().b).squaredNorm() + 0.5 * h.level<0>().slack.squaredNorm();
+  f(1) = 0.5 * (h.level<1>().A * x - h.level<1>().b).squaredNorm();
+  f(2) = 0.5 * (h.level<2>().A * x - h.level<2>().b).squaredNorm();
+  return f;
+}
+}  // namespace
+
+// Every level of a feasible-by-construction HQP is solved (no Infeasible / NumericalError at lower
+// levels from roundoff), cold and warm along slowly varying sequences, with eps = 1e-8 and 1e-12.
+TEST(Hqp, FeasibleByConstructionNeverFails) {
+  std::mt19937 rng(spwbc::test::kSeed + 70);
+  std::normal_distribution<double> nd(0.0, 1e-2);
+  static Hw h;
+  int failures = 0, solves = 0;
+  spwbc::test::WorstError worst_bound("Hqp bound violation (WBC-like, feasible)");
+  for (double eps : {1e-8, 1e-12}) {
+    h.settings.regularization = eps;
+    for (int seq = 0; seq < 300; ++seq) {
+      randomWbcLike(h, rng);
+      h.reset();
+      for (int step = 0; step < 6; ++step) {
+        if (step > 0) {  // neighbouring tick: move the tasks a little (level 0 stays feasible)
+          h.level<1>().b += Eigen::VectorXd::NullaryExpr(10, [&] { return nd(rng); });
+          h.level<2>().b += Eigen::VectorXd::NullaryExpr(22, [&] { return 10.0 * nd(rng); });
+        }
+        for (bool warm : {true, false}) {
+          const QpStatus st = h.solve(warm);
+          ++solves;
+          if (st != QpStatus::Optimal) {
+            ++failures;
+            std::printf("[ failure  ] eps %g seq %d step %d warm %d: %s at level %d\n", eps, seq, step, warm,
+                        spwbc::qp::to_string(st), h.failedLevel());
+          }
+          // the hard bounds hold at the returned point (checked outside the solver; the level-0
+          // equalities are least-squares tasks of eq. 11, biased by eps, so not checked here)
+          const Eigen::VectorXd x = h.solution();
+          worst_bound.add(std::max((h.lb - x).maxCoeff(), (x - h.ub).maxCoeff()));
+          EXPECT_LE((h.lb - x).maxCoeff(), 2.5e-8);  // measured 2.3e-9 (bounds of 250)
+          EXPECT_LE((x - h.ub).maxCoeff(), 2.5e-8);
+        }
+      }
+    }
+  }
+  h.settings.regularization = spwbc::qp::HqpSettings{}.regularization;
+  std::printf("[ info     ] %d of %d HQP solves not Optimal\n", failures, solves);
+  EXPECT_EQ(failures, 0);
+}
+
+// eps is a tie-breaker only: with eps = 1e-12 the HQP is solved (rank-deficient tasks handled by
+// the QR factor of [A Z; sqrt(eps) I]) and each level's objective matches eps = 1e-8 (the optimal
+// values are unique even where the solutions are not). Measured difference ~1e-7 relative (the
+// bias of eps = 1e-8 on the residuals); bound 1e-5.
+TEST(Hqp, TinyRegularisationGivesSameLevelObjectives) {
+  std::mt19937 rng(spwbc::test::kSeed + 71);
+  static Hw a, b;
+  spwbc::test::WorstError worst("Hqp level objectives eps 1e-12 vs 1e-8 (rel)");
+  a.settings.regularization = 1e-8;
+  b.settings.regularization = 1e-12;
+  for (int trial = 0; trial < 300; ++trial) {
+    randomWbcLike(a, rng);
+    auto copy = [](auto& dst, const auto& src) {
+      dst.A = src.A;
+      dst.b = src.b;
+      dst.D = src.D;
+      dst.lo = src.lo;
+      dst.hi = src.hi;
+    };
+    copy(b.level<0>(), a.level<0>());
+    copy(b.level<1>(), a.level<1>());
+    copy(b.level<2>(), a.level<2>());
+    b.lb = a.lb;
+    b.ub = a.ub;
+    ASSERT_EQ(a.solve(false), QpStatus::Optimal) << trial;
+    ASSERT_EQ(b.solve(false), QpStatus::Optimal) << trial << " level " << b.failedLevel();
+    const Eigen::Vector3d fa = levelObjectives(a), fb = levelObjectives(b);
+    for (int i = 0; i < 3; ++i) {
+      const double e = std::fabs(fa(i) - fb(i)) / std::max(1.0, fa(i));
+      worst.add(e);
+      EXPECT_LT(e, 1e-5) << "trial " << trial << " level " << i;
+    }
+  }
+}
+
+// Bounded work: a budget per solve and per level ends the solve with MaxIterations (finite
+// solution of the levels above) instead of running on.
+TEST(Hqp, IterationBudgetGivesMaxIterations) {
+  std::mt19937 rng(spwbc::test::kSeed + 72);
+  static Hw h;
+  randomWbcLike(h, rng);
+  ASSERT_EQ(h.solve(false), QpStatus::Optimal);
+  const int needed = h.totalIterations();
+  ASSERT_GT(needed, 4);
+  h.settings.max_total_iterations = needed / 2;
+  EXPECT_EQ(h.solve(false), QpStatus::MaxIterations);
+  EXPECT_GE(h.failedLevel(), 0);
+  EXPECT_LE(h.totalIterations(), needed / 2 + 1);  // the level that hits the budget counts one more
+  EXPECT_TRUE(h.solution().allFinite());
+  h.settings.max_total_iterations = spwbc::qp::HqpSettings{}.max_total_iterations;
+  h.settings.qp.max_iterations = 1;  // per level
+  EXPECT_EQ(h.solve(false), QpStatus::MaxIterations);
+  EXPECT_EQ(h.failedLevel(), 0);
+  h.settings.qp.max_iterations = spwbc::qp::QpSettings{}.max_iterations;
+  EXPECT_EQ(h.solve(false), QpStatus::Optimal);
+}

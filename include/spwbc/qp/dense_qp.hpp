@@ -726,9 +726,6 @@ class DenseQpCore {
           }
           const double t2 = dependent ? kInf : -sval / zn;  // full (primal) step
           const double tt = std::fmin(t1, t2);
-#ifdef SPWBC_QP_TRACE
-          std::printf("TRACE p %d side %d sval %.3e q %d dep %d t1 %.3e t2 %.3e zn %.3e uplus %.3e |x| %.3e\n", p, (int)sp, sval, q, (int)dependent, t1, t2, zn, uplus, xv.norm());
-#endif
           if (t2 == kInf) {  // only a dual step, then drop the blocking constraint
             uv -= tt * rv;
             uplus += tt;
@@ -769,9 +766,6 @@ class DenseQpCore {
         // rows are inconsistent (their dependence is the certificate).
         return fail(QpStatus::Infeasible, true);
       }
-#ifdef SPWBC_QP_TRACE
-      std::printf("TRACE pass %d act %.2e in %.2e dual %.2e q %d\n", passes_, act_worst, in_worst, dual_worst, q_);
-#endif
       const bool ok = act_worst <= st.kkt_tol && in_worst <= st.kkt_tol && eq_worst <= st.kkt_tol &&
                       dual_worst <= st.kkt_tol;
       if (ok) break;

@@ -95,6 +95,9 @@ struct HqpSettings {
   double regularization = 1e-8;  ///< eps of eq. 11 as realised here (see header comment)
   double rank_tol = 1e-9;        ///< relative tolerance for rank(A_i N_{i-1}) (pivoted QR)
   double zero_row_tol = 1e-10;   ///< projected row D_j Z counts as zero below tol * ||D_j row||
+  /// Budget of active-set changes of one solve() over all levels (each level also has
+  /// qp.max_iterations); reaching either gives QpStatus::MaxIterations at that level.
+  int max_total_iterations = 2000;
   QpSettings qp;                 ///< settings of every level QP
 };
 
@@ -119,6 +122,7 @@ class HqpCore {
   int* row_id = nullptr;
   const HqpLevelView* levels = nullptr;
   DenseQpCore* qp = nullptr;
+  QpSettings* qp_settings = nullptr;  ///< the level QP's settings (budget set per level)
   const HqpSettings* settings = nullptr;
 
   int k_ = 0;
@@ -253,8 +257,16 @@ class HqpCore {
       std::fill_n(q.lb, nq, -kInf);
       std::fill_n(q.ub, nq, kInf);
       if (z_identity_) {
-        std::copy_n(lb, nv, q.lb);
-        std::copy_n(ub, nv, q.ub);
+        // Simple bounds on z = xi - xi* (xi* != 0 when the levels above had only inequality
+        // rows), widened to contain z = 0 like the hard rows.
+        for (int v = 0; v < nv; ++v) {
+          q.lb[v] = lb[v] == -kInf ? -kInf : std::fmin(lb[v] - xi[v], 0.0);
+          q.ub[v] = ub[v] == kInf ? kInf : std::fmax(ub[v] - xi[v], 0.0);
+        }
+        if (I == 0) {  // level 0: the bounds themselves (xi* = 0; no widening)
+          std::copy_n(lb, nv, q.lb);
+          std::copy_n(ub, nv, q.ub);
+        }
       } else {
         for (int v = 0; v < nv; ++v) {
           if (lb[v] == -kInf && ub[v] == kInf) continue;
@@ -286,6 +298,12 @@ class HqpCore {
       }
       q.setDimensions(nq, 0, row);
       q.setIdentityTail(mi);
+      // Cholesky factor of B^T B + eps I from the QR of [B; sqrt(eps) I] (conditioning of B, not
+      // of B^T B: rank-deficient tasks are handled by the factorisation, eps only breaks ties).
+      q.factorLeastSquares(B, me, settings->regularization);
+      // Iteration budget: per level (qp.max_iterations) and per solve (max_total_iterations).
+      const int left = settings->max_total_iterations - total_iterations_;
+      qp_settings->max_iterations = std::min(settings->qp.max_iterations, left);
 
       QpStatus st;
       Side* mine = levelWs(I);
@@ -462,6 +480,7 @@ class HqpT {
     c.row_id = row_id_.data();
     c.levels = views_.data();
     c.qp = &qp_.kernel();
+    c.qp_settings = &qp_.settings;
     c.settings = &settings;
     reset();
   }

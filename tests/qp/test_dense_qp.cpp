@@ -379,3 +379,80 @@ TEST(DenseQp, DynamicStorageMatchesFixed) {
   }
   EXPECT_LT(worst.value(), 1e-12);
 }
+
+// HS268 (Hock & Schittkowski 1981; Schittkowski 1987): f = x'Dx - 2d'x + 14463 with an
+// ill-conditioned D (eigenvalues ~1e-1..4e4), 5 inequalities; f* = 0 at x* = (1, 2, -1, 3, -4).
+TEST(DenseQp, HockSchittkowski268IllConditioned) {
+  static DenseQp<5, 0, 5> qp;
+  Eigen::Matrix<double, 5, 5> D;
+  D << 10197, -12454, -1013, 1948, 329, -12454, 20909, -1733, -4914, -186, -1013, -1733, 1755, 1089, -174, 1948,
+      -4914, 1089, 1515, -22, 329, -186, -174, -22, 27;
+  Eigen::Matrix<double, 5, 1> d;
+  d << -9170, 17099, -2271, -4336, -43;
+  qp.H = 2.0 * D;
+  qp.g = -2.0 * d;
+  qp.C << -1, -1, -1, -1, -1, 10, 10, -3, 5, 4, -8, 1, -2, -5, 3, 8, -1, 2, 5, -3, -4, -2, 3, -5, 1;
+  qp.lo << -5, 20, -40, 11, -30;
+  qp.hi.setConstant(kInf);
+  ASSERT_EQ(qp.solve(), QpStatus::Optimal);
+  Eigen::Matrix<double, 5, 1> xs;
+  xs << 1, 2, -1, 3, -4;
+  EXPECT_NEAR(qp.objective() + 14463.0, 0.0, 1e-6);
+  EXPECT_LT((qp.x() - xs).norm(), 1e-6);  // measured 1e-10; cond(D) ~ 4e5 amplifies roundoff
+}
+
+// HS51: min (x1-x2)^2 + (x2+x3-2)^2 + (x4-1)^2 + (x5-1)^2, x1 + 3x2 = 4, x3 + x4 - 2x5 = 0,
+// x2 - x5 = 0; x* = (1,1,1,1,1), f* = 0. The Hessian is singular (4 squares in 5 variables):
+// least-squares form with the QR factor and eps = 1e-12 as a tie-breaker only.
+TEST(DenseQp, HockSchittkowski51SemidefiniteLeastSquares) {
+  static DenseQp<5, 3, 0> qp;
+  Eigen::Matrix<double, 4, 5> M;
+  M << 1, -1, 0, 0, 0, 0, 1, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1;
+  Eigen::Vector4d v(0, 2, 1, 1);
+  qp.A << 1, 3, 0, 0, 0, 0, 0, 1, 1, -2, 0, 1, 0, 0, -1;
+  qp.b << 4, 0, 0;
+  qp.setLeastSquares(Eigen::MatrixXd(M), Eigen::VectorXd(v), 1e-12);
+  ASSERT_EQ(qp.solve(), QpStatus::Optimal);
+  EXPECT_LT((qp.x() - Eigen::Matrix<double, 5, 1>::Ones()).norm(), 1e-9);
+  // Without a factor and without eps the Hessian is singular: NotConvex, not a wrong answer.
+  qp.H = M.transpose() * M;
+  EXPECT_EQ(qp.solve(), QpStatus::NotConvex);
+}
+
+// LICQ violated and ties: min 1/2||x - (1,1)||^2 s.t. x1 <= 0, x2 <= 0, x1 + x2 <= 0, and the same
+// rows duplicated: x* = 0 (three or six active normals in 2-D, multipliers not unique). Any
+// multiplier vector returned must satisfy the KKT conditions.
+TEST(DenseQp, DegenerateVertexLicqViolated) {
+  static DenseQp<2, 0, 6> qp;
+  qp.setLeastSquares(Eigen::Matrix2d::Identity(), Eigen::Vector2d(1.0, 1.0));
+  qp.C << 1, 0, 0, 1, 1, 1, 1, 0, 2, 2, 0, 3;
+  qp.lo.setConstant(-kInf);
+  qp.hi.setZero();
+  ASSERT_EQ(qp.solve(), QpStatus::Optimal);
+  EXPECT_LT(qp.x().norm(), 1e-14);
+  const auto r = spwbc::test::kktResiduals(qp.H, qp.g, Eigen::MatrixXd(0, 2), Eigen::VectorXd(0), qp.C, qp.lo, qp.hi,
+                                           qp.lb, qp.ub, qp.x(), Eigen::VectorXd(0), qp.lambda(), qp.mu());
+  EXPECT_LT(r.worst(), 1e-12);
+  // ties in the active set: the same vertex from a wrong working set
+  spwbc::qp::WorkingSet<2, 6> ws;
+  ws.clear();
+  ws.ineq[3] = spwbc::qp::Side::Upper;
+  ws.ineq[4] = spwbc::qp::Side::Upper;
+  ASSERT_EQ(qp.solve(ws), QpStatus::Optimal);
+  EXPECT_LT(qp.x().norm(), 1e-14);
+}
+
+// Goldfarb & Idnani's own degenerate example class: an objective whose unconstrained minimum is a
+// vertex where a redundant constraint is tight (zero multiplier, tie between add and drop).
+// min 1/2||x - (1, 0)||^2, x1 <= 1, x1 + x2 <= 1, x1 - x2 <= 1: x* = (1, 0), multipliers 0.
+TEST(DenseQp, TightRedundantConstraintsAtTheUnconstrainedMinimum) {
+  static DenseQp<2, 0, 3> qp;
+  qp.setLeastSquares(Eigen::Matrix2d::Identity(), Eigen::Vector2d(1.0, 0.0));
+  qp.C << 1, 0, 1, 1, 1, -1;
+  qp.lo.setConstant(-kInf);
+  qp.hi.setOnes();
+  ASSERT_EQ(qp.solve(), QpStatus::Optimal);
+  EXPECT_NEAR(qp.x()(0), 1.0, 1e-14);
+  EXPECT_NEAR(qp.x()(1), 0.0, 1e-14);
+  EXPECT_LT(qp.lambda().cwiseAbs().maxCoeff(), 1e-14);
+}

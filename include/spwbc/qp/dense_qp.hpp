@@ -11,12 +11,20 @@
 // of the active set, updated by Givens rotations: O(n^2) per added or dropped constraint.
 // It starts at a dual-feasible point (the unconstrained minimum, or the minimum on a given
 // working set with non-negative multipliers) and adds the most violated constraint until the
-// primal point is feasible; a violated constraint that cannot be added proves infeasibility.
+// primal point is feasible. A violated constraint that depends on the active set and admits no
+// dual step proves infeasibility only with a Farkas certificate checked on the data
+// (QpSettings::infeasibility_tol); without one it is roundoff and is left out until the active set
+// changes. At the end the minimiser on the active set is recomputed, refined against the data
+// (iterative refinement of the KKT system) and checked: primal feasibility of every row and bound,
+// stationarity, multiplier signs (QpSettings::kkt_tol). A failed check re-enters the iteration
+// (verify-and-repair pass); Optimal is returned only when the check passes.
 //
 // Warm start: solve(ws) puts the rows/bounds marked in `ws` into the factorisation, computes the
 // minimiser on that set, drops rows with multipliers of the wrong sign one by one, and then runs
 // the ordinary iteration. With the optimal working set of a neighbouring problem this needs no
 // line-search iterations at all. The solution does not depend on the warm start (H is PD).
+// Semidefinite least-squares Hessians: setLeastSquares(M, v, eps) factors M^T M + eps I by a QR of
+// [M; sqrt(eps) I] (the conditioning of M, not its square).
 //
 // Memory: the object *is* the workspace (several NV x NV matrices); make it static or a member,
 // never a stack temporary, and do not copy it. solve() performs no heap allocation and throws

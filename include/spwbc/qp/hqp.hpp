@@ -13,8 +13,13 @@
 // then xi* += Z z, r_i* = r, Z_i = Z_{i-1} * null(A_i Z_{i-1}). The slacks are explicit
 // variables of the level QP (a block with identity Hessian, which the factorisation skips).
 // Since Z is orthonormal, eps ||z||^2 = eps ||xi_i - xi_{i-1}||^2: the regularisation
-// (HqpSettings::regularization, default 1e-8) is independent of the basis and makes every level
-// QP strictly convex; it biases a level's task residual by O(eps ||step|| / sigma_min^2).
+// (HqpSettings::regularization, default 1e-8, must be > 0; 1e-12 works) is independent of the
+// basis and makes every level QP strictly convex; it is a tie-breaker: the level QP's Cholesky
+// factor comes from a QR factorisation of [A_i Z; sqrt(eps) I] (Givens row updates), so
+// rank-deficient tasks are handled by the factorisation with the conditioning of A_i Z, not of
+// Z^T A_i^T A_i Z + eps I. It biases a level's task residual by O(eps ||step|| / sigma_min^2).
+// Work is bounded: HqpSettings::qp.max_iterations per level and max_total_iterations per solve;
+// hitting either gives MaxIterations at that level.
 // Variable bounds (lb, ub) are hard, not slacked: they must hold at every level (they are the
 // "simple bounds" of the friction coefficients; use rows of D for soft bounds).
 // Levels >= 1 always have the feasible point z = 0, so only level 0 can be infeasible, and only

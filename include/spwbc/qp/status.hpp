@@ -7,13 +7,16 @@ namespace spwbc::qp {
 /// solution vector (the last finite iterate, or zeros when the input itself was unusable).
 enum class QpStatus : int {
   NotSolved = 0,   ///< solve() has not been called yet
-  Optimal,         ///< KKT conditions hold to the tolerances of QpSettings
-  Infeasible,      ///< the constraints have no common point (detected by the dual method)
-  MaxIterations,   ///< QpSettings::max_iterations reached; solution is the last iterate
+  Optimal,         ///< the final KKT check passed at QpSettings::kkt_tol (see dense_qp.hpp)
+  Infeasible,      ///< proved: a Farkas certificate checked on the data, a violated zero row, or
+                   ///< inconsistent dependent equalities
+  MaxIterations,   ///< iteration budget (QpSettings::max_iterations, HqpSettings::max_total_iterations)
+                   ///< or the verify-and-repair passes exhausted; solution is the last iterate
   NonFiniteInput,  ///< NaN/Inf in H, g, A, b, C, D, or NaN in a bound
   InvalidBounds,   ///< lo > hi, lb > ub, lower bound +inf or upper bound -inf
   NotConvex,       ///< Hessian (plus regularisation) not numerically positive definite
-  NumericalError,  ///< a non-finite value appeared during the iteration (should not happen)
+  NumericalError,  ///< a non-finite value appeared, or the KKT residuals on the final active set
+                   ///< stayed above kkt_tol after iterative refinement (roundoff too large)
 };
 
 constexpr const char* to_string(QpStatus s) noexcept {

@@ -381,7 +381,7 @@ TEST(DenseQp, DynamicStorageMatchesFixed) {
 }
 
 // HS268 (Hock & Schittkowski 1981; Schittkowski 1987): f = x'Dx - 2d'x + 14463 with an
-// ill-conditioned D (eigenvalues ~1e-1..4e4), 5 inequalities; f* = 0 at x* = (1, 2, -1, 3, -4).
+// ill-conditioned D (eigenvalues 2.6e-2..3.0e4), 5 inequalities; f* = 0 at x* = (1, 2, -1, 3, -4).
 TEST(DenseQp, HockSchittkowski268IllConditioned) {
   static DenseQp<5, 0, 5> qp;
   Eigen::Matrix<double, 5, 5> D;
@@ -397,8 +397,9 @@ TEST(DenseQp, HockSchittkowski268IllConditioned) {
   ASSERT_EQ(qp.solve(), QpStatus::Optimal);
   Eigen::Matrix<double, 5, 1> xs;
   xs << 1, 2, -1, 3, -4;
-  EXPECT_NEAR(qp.objective() + 14463.0, 0.0, 1e-6);
-  EXPECT_LT((qp.x() - xs).norm(), 1e-6);  // measured 1e-10; cond(D) ~ 4e5 amplifies roundoff
+  // measured |f - f*| 9.1e-12 (f* = 0 after cancelling 14463) and |x - x*| 9.0e-13 (cond(D) 1.2e6)
+  EXPECT_NEAR(qp.objective() + 14463.0, 0.0, 1e-10);
+  EXPECT_LT((qp.x() - xs).norm(), 1e-11);
 }
 
 // HS51: min (x1-x2)^2 + (x2+x3-2)^2 + (x4-1)^2 + (x5-1)^2, x1 + 3x2 = 4, x3 + x4 - 2x5 = 0,

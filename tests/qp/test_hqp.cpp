@@ -83,6 +83,23 @@ std::vector<spwbc::test::RefLevel> toReference(const HQP& h) {
   return ls;
 }
 
+// Same problem data (3 levels and the bounds) in another HQP of the same layout.
+template <class HQP1, class HQP2>
+void copyProblem(HQP1& dst, const HQP2& src) {
+  auto copy = [](auto& d, const auto& s) {
+    d.A = s.A;
+    d.b = s.b;
+    d.D = s.D;
+    d.lo = s.lo;
+    d.hi = s.hi;
+  };
+  copy(dst.template level<0>(), src.template level<0>());
+  copy(dst.template level<1>(), src.template level<1>());
+  copy(dst.template level<2>(), src.template level<2>());
+  dst.lb = src.lb;
+  dst.ub = src.ub;
+}
+
 H3& shared() {
   static H3 h;
   return h;
@@ -199,18 +216,7 @@ TEST(Hqp, WarmStartGivesColdSolution) {
         cold.level<1>().b += Eigen::VectorXd::NullaryExpr(3, [&] { return nd(rng); });
         cold.level<0>().lo.array() += nd(rng);
       }
-      auto copy = [](auto& dst, const auto& src) {
-        dst.A = src.A;
-        dst.b = src.b;
-        dst.D = src.D;
-        dst.lo = src.lo;
-        dst.hi = src.hi;
-      };
-      copy(warm.level<0>(), cold.level<0>());
-      copy(warm.level<1>(), cold.level<1>());
-      copy(warm.level<2>(), cold.level<2>());
-      warm.lb = cold.lb;
-      warm.ub = cold.ub;
+      copyProblem(warm, cold);
       ASSERT_EQ(cold.solve(false), QpStatus::Optimal);
       ASSERT_EQ(warm.solve(true), QpStatus::Optimal);
       if (step > 0) {
@@ -276,18 +282,7 @@ TEST(Hqp, DynamicStorageMatchesFixed) {
   spwbc::test::WorstError worst("Hqp fixed vs dynamic storage");
   for (int trial = 0; trial < 200; ++trial) {
     randomHqp(h, rng, {});
-    auto copy = [](auto& dst, const auto& src) {
-      dst.A = src.A;
-      dst.b = src.b;
-      dst.D = src.D;
-      dst.lo = src.lo;
-      dst.hi = src.hi;
-    };
-    copy(d.level<0>(), h.level<0>());
-    copy(d.level<1>(), h.level<1>());
-    copy(d.level<2>(), h.level<2>());
-    d.lb = h.lb;
-    d.ub = h.ub;
+    copyProblem(d, h);
     ASSERT_EQ(h.solve(), QpStatus::Optimal);
     ASSERT_EQ(d.solve(), QpStatus::Optimal);
     worst.add((h.solution() - d.solution()).norm());
@@ -419,18 +414,7 @@ TEST(Hqp, TinyRegularisationGivesSameLevelObjectives) {
   b.settings.regularization = 1e-12;
   for (int trial = 0; trial < 300; ++trial) {
     randomWbcLike(a, rng);
-    auto copy = [](auto& dst, const auto& src) {
-      dst.A = src.A;
-      dst.b = src.b;
-      dst.D = src.D;
-      dst.lo = src.lo;
-      dst.hi = src.hi;
-    };
-    copy(b.level<0>(), a.level<0>());
-    copy(b.level<1>(), a.level<1>());
-    copy(b.level<2>(), a.level<2>());
-    b.lb = a.lb;
-    b.ub = a.ub;
+    copyProblem(b, a);
     ASSERT_EQ(a.solve(false), QpStatus::Optimal) << trial;
     ASSERT_EQ(b.solve(false), QpStatus::Optimal) << trial << " level " << b.failedLevel();
     const Eigen::Vector3d fa = levelObjectives(a), fb = levelObjectives(b);

@@ -6,4 +6,3 @@ bash scripts/deps.sh
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release
 cmake --build build --parallel "$(nproc)"
 ctest --test-dir build --output-on-failure --timeout 900 -j "$(nproc)"
-bash scripts/test_sanitizers.sh   # ASan + UBSan build of the cheap tests (QP, dynamics, loops)

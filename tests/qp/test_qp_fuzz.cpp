@@ -8,7 +8,8 @@
 // Other statuses (NumericalError, MaxIterations) are honest failures: counted and bounded.
 // Problems: SPWBC_QP_FUZZ_PROBLEMS (default 20000, a few seconds); long local run:
 //   SPWBC_QP_FUZZ_PROBLEMS=1000000 ./build/tests/qp/test_qp_fuzz
-// Problem k uses the seed kSeed + k, so a reported index reproduces alone (SPWBC_QP_FUZZ_FIRST=k).
+// Problem k uses the seed kSeed + k, so a reported index reproduces alone (SPWBC_QP_FUZZ_FIRST=k,
+// SPWBC_QP_FUZZ_PROBLEMS=1; SPWBC_QP_FUZZ_TRACE=1 prints the final active set of honest failures).
 #include <spwbc/qp/dense_qp.hpp>
 
 #include <gtest/gtest.h>

@@ -13,8 +13,13 @@
 // then xi* += Z z, r_i* = r, Z_i = Z_{i-1} * null(A_i Z_{i-1}). The slacks are explicit
 // variables of the level QP (a block with identity Hessian, which the factorisation skips).
 // Since Z is orthonormal, eps ||z||^2 = eps ||xi_i - xi_{i-1}||^2: the regularisation
-// (HqpSettings::regularization, default 1e-8) is independent of the basis and makes every level
-// QP strictly convex; it biases a level's task residual by O(eps ||step|| / sigma_min^2).
+// (HqpSettings::regularization, default 1e-8, must be > 0; 1e-12 works) is independent of the
+// basis and makes every level QP strictly convex; it is a tie-breaker: the level QP's Cholesky
+// factor comes from a QR factorisation of [A_i Z; sqrt(eps) I] (Givens row updates), so
+// rank-deficient tasks are handled by the factorisation with the conditioning of A_i Z, not of
+// Z^T A_i^T A_i Z + eps I. It biases a level's task residual by O(eps ||step|| / sigma_min^2).
+// Work is bounded: HqpSettings::qp.max_iterations per level and max_total_iterations per solve;
+// hitting either gives MaxIterations at that level.
 // Variable bounds (lb, ub) are hard, not slacked: they must hold at every level (they are the
 // "simple bounds" of the friction coefficients; use rows of D for soft bounds).
 // Levels >= 1 always have the feasible point z = 0, so only level 0 can be infeasible, and only
@@ -95,6 +100,9 @@ struct HqpSettings {
   double regularization = 1e-8;  ///< eps of eq. 11 as realised here (see header comment)
   double rank_tol = 1e-9;        ///< relative tolerance for rank(A_i N_{i-1}) (pivoted QR)
   double zero_row_tol = 1e-10;   ///< projected row D_j Z counts as zero below tol * ||D_j row||
+  /// Budget of active-set changes of one solve() over all levels (each level also has
+  /// qp.max_iterations); reaching either gives QpStatus::MaxIterations at that level.
+  int max_total_iterations = 2000;
   QpSettings qp;                 ///< settings of every level QP
 };
 
@@ -119,6 +127,7 @@ class HqpCore {
   int* row_id = nullptr;
   const HqpLevelView* levels = nullptr;
   DenseQpCore* qp = nullptr;
+  QpSettings* qp_settings = nullptr;  ///< the level QP's settings (budget set per level)
   const HqpSettings* settings = nullptr;
 
   int k_ = 0;
@@ -253,8 +262,16 @@ class HqpCore {
       std::fill_n(q.lb, nq, -kInf);
       std::fill_n(q.ub, nq, kInf);
       if (z_identity_) {
-        std::copy_n(lb, nv, q.lb);
-        std::copy_n(ub, nv, q.ub);
+        // Simple bounds on z = xi - xi* (xi* != 0 when the levels above had only inequality
+        // rows), widened to contain z = 0 like the hard rows.
+        for (int v = 0; v < nv; ++v) {
+          q.lb[v] = lb[v] == -kInf ? -kInf : std::fmin(lb[v] - xi[v], 0.0);
+          q.ub[v] = ub[v] == kInf ? kInf : std::fmax(ub[v] - xi[v], 0.0);
+        }
+        if (I == 0) {  // level 0: the bounds themselves (xi* = 0; no widening)
+          std::copy_n(lb, nv, q.lb);
+          std::copy_n(ub, nv, q.ub);
+        }
       } else {
         for (int v = 0; v < nv; ++v) {
           if (lb[v] == -kInf && ub[v] == kInf) continue;
@@ -286,6 +303,12 @@ class HqpCore {
       }
       q.setDimensions(nq, 0, row);
       q.setIdentityTail(mi);
+      // Cholesky factor of B^T B + eps I from the QR of [B; sqrt(eps) I] (conditioning of B, not
+      // of B^T B: rank-deficient tasks are handled by the factorisation, eps only breaks ties).
+      q.factorLeastSquares(B, me, settings->regularization);
+      // Iteration budget: per level (qp.max_iterations) and per solve (max_total_iterations).
+      const int left = settings->max_total_iterations - total_iterations_;
+      qp_settings->max_iterations = std::min(settings->qp.max_iterations, left);
 
       QpStatus st;
       Side* mine = levelWs(I);
@@ -462,6 +485,7 @@ class HqpT {
     c.row_id = row_id_.data();
     c.levels = views_.data();
     c.qp = &qp_.kernel();
+    c.qp_settings = &qp_.settings;
     c.settings = &settings;
     reset();
   }

@@ -168,13 +168,13 @@ class DenseQpCore {
   double objective() const {
     const int n = n_;
     const MatMap Hm = H.map();
-    double f = 0.0;
+    double obj = 0.0;
     for (int j = 0; j < n; ++j) {
       double s = 0.5 * Hm(j, j) * x[j];
       for (int i = j + 1; i < n; ++i) s += Hm(i, j) * x[i];
-      f += x[j] * s + g[j] * x[j];
+      obj += x[j] * s + g[j] * x[j];
     }
-    return f;
+    return obj;
   }
 
   QpStatus solve(bool warm) { return solveImpl(warm); }

@@ -473,8 +473,15 @@ TYPED_TEST(MujocoDynamics, ConnectRowsMatchPointJacobians) {
 // computeAllTerms: the one-pass fill of a tick (placements, joint Jacobians, velocities, bias
 // accelerations, C + g, H) against MuJoCo at the same states.
 
-TEST_F(MujocoBiped, AllTermsMatchAtRandomStates) {
-  treeOnly();
+TYPED_TEST(MujocoDynamics, AllTermsMatchAtRandomStates) {
+  using Tree = typename TestFixture::Tree;
+  constexpr int NB = Tree::NB, NQ = Tree::NQ, NV = Tree::NV;
+  const auto& model_ = this->model_;
+  auto& data_ = this->data_;
+  const mjModel* m_ = this->m_;
+  mjData* d_ = this->d_;
+  const auto& body_ = this->body_;
+  this->treeOnly();
   std::mt19937 rng(spwbc::test::kSeed + 3);
   WorstError w_H("computeAllTerms H vs Pt fullM P"), w_nle("computeAllTerms C+g vs Pt (qfrc_bias + H_mj Pdot v)"),
       w_pos("computeAllTerms oMi vs xpos, xmat"), w_vel("computeAllTerms v vs mj_objectVelocity"),
@@ -485,15 +492,15 @@ TEST_F(MujocoBiped, AllTermsMatchAtRandomStates) {
   MatX jacp(3, m_->nv), jacr(3, m_->nv), Jmj(6, m_->nv);
   Mat<6, NV> J;
   for (int s = 0; s < kSamples; ++s) {
-    randomState(rng, q, v, a);
-    const MatX Pq = P(q);
-    const VecX pdv = Pdot_v(q, v);
-    setState(q, v);
-    mj_forward(m_, d_);
-    const MatX Hmj = fullM();
+    this->randomState(rng, q, v, a);
+    const MatX Pq = this->P(q);
+    const VecX pdv = this->Pdot_v(q, v);
+    this->setState(q, v);
+    mj_forward(this->m_, d_);
+    const MatX Hmj = this->fullM();
     // v̇ = 0 in our coordinates is qacc = Ṗ v in MuJoCo's: the bias accelerations.
     Eigen::Map<VecX>(d_->qacc, m_->nv) = pdv;
-    mj_rnePostConstraint(m_, d_);
+    mj_rnePostConstraint(this->m_, d_);
 
     computeAllTerms(model_, data_, q, v);
     w_H.add(relError(data_.M, Pq.transpose() * Hmj * Pq));

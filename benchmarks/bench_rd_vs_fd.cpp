@@ -153,11 +153,11 @@ void registerRobot(const std::string& robot, B& (*get)()) {
   staticFor<RdC::NMODES>([&](auto M) {
     const std::string mn = kModeNames[M];
     auto reg = [&](const std::string& f, auto ctrl) {
-      benchmark::RegisterBenchmark((robot + "/" + f + "/" + mn + "/tick").c_str(), [ctrl, M](benchmark::State& st) {
+      benchmark::RegisterBenchmark((robot + "/" + f + "/" + mn + "/tick").c_str(), [ctrl, M, get](benchmark::State& st) {
         auto& b = get();
         tickCase<std::remove_reference_t<decltype(*ctrl(b))>, Out, Refs>(st, *ctrl(b), b.q, b.v, b.ref, M);
       })->Unit(benchmark::kMicrosecond);
-      benchmark::RegisterBenchmark((robot + "/" + f + "/" + mn + "/qp").c_str(), [ctrl](benchmark::State& st) {
+      benchmark::RegisterBenchmark((robot + "/" + f + "/" + mn + "/qp").c_str(), [ctrl, get](benchmark::State& st) {
         auto& b = get();
         qpCase<M, std::remove_reference_t<decltype(*ctrl(b))>, Out, Refs>(st, *ctrl(b), b.q, b.v, b.ref);
       })->Unit(benchmark::kMicrosecond);
@@ -166,7 +166,7 @@ void registerRobot(const std::string& robot, B& (*get)()) {
     reg("FD", +[](B& b) -> FdC* { return b.fd.get(); });
     reg("DMC", +[](B& b) -> DmcC* { return b.dmc.get(); });
   });
-  benchmark::RegisterBenchmark((robot + "/FD/jdt").c_str(), [](benchmark::State& st) { jdtCase(st, get()); })
+  benchmark::RegisterBenchmark((robot + "/FD/jdt").c_str(), [get](benchmark::State& st) { jdtCase(st, get()); })
       ->Unit(benchmark::kMicrosecond);
 }
 

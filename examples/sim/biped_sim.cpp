@@ -295,10 +295,10 @@ int run(const Options& opt) {
   es.acc_noise = sensors.options().acc.sigma * std::sqrt(robot.period());
   es.gyro_noise = sensors.options().gyro.sigma * std::sqrt(robot.period());
   static estimation::BloeschEkf<2> ekf(es);
-  static estimation::FootKinematicsData<Loops> kd;
+  static estimation::FootKinematicsData<Loops> fkd;
   estimation::ContactDetector<2> contacts;
   contacts.reset(true);
-  ekf.initialize(q0.head<3>(), Quaternion(q0[6], q0[3], q0[4], q0[5]).normalized().toRotationMatrix());
+  ekf.initialize(q0.template head<3>(), Quaternion(q0[6], q0[3], q0[4], q0[5]).normalized().toRotationMatrix());
   const Vec<NA> enc_sigma = Vec<NA>::Constant(sensors.options().encoderSigma());
   const std::array<int, 2> feet = {R::foot_body[0], R::foot_body[1]};
   const std::array<Vector3, 2> soles = {params.frame_placement[std::size_t(D::Contacts::frame[0])].p,
@@ -331,7 +331,7 @@ int run(const Options& opt) {
   // References: the pelvis at the start pose, upright; feet where they start; half the weight per foot.
   wbc::References<D> ref = wbc::holdReferences<D>(model, data, params, q0);  // mode 0: all contacts closed
   ref.frame[R::pelvis_frame].R = Matrix3::Identity();
-  const Vector3 p0 = q0.head<3>();
+  const Vector3 p0 = q0.template head<3>();
 
   const long n_ticks = long(std::lround(sched.end / robot.period()));
   std::vector<LogRow> log;
@@ -381,7 +381,7 @@ int run(const Options& opt) {
       const auto su = hardware::updateState<Loops>(model, data, loops, ld, r, q, v, su_opt);
       if (!opt.ground_truth && su.ok()) {
         bool ok = ekf.predict(r.imu, dt) == estimation::EstimatorStatus::Ok;
-        ok = ok && estimation::footKinematics(model, data, loops, ld, q, feet, soles, kd, s_foot, J_foot) ==
+        ok = ok && estimation::footKinematics(model, data, loops, ld, q, feet, soles, fkd, s_foot, J_foot) ==
                        estimation::EstimatorStatus::Ok;
         const auto& c = contacts.update({out.wrench[0][5], out.wrench[1][5]});  // last tick's normal forces
         for (int i = 0; ok && i < 2; ++i)
@@ -447,8 +447,8 @@ int run(const Options& opt) {
       robot.applyImpulse(R::pelvis_body, e.impulse, 0.01, pt);
       EventResult er;
       er.ev = e;
-      const Matrix3 R = Quaternion(truth.base_pose[6], truth.base_pose[3], truth.base_pose[4], truth.base_pose[5]).toRotationMatrix();
-      er.pitch0 = std::asin(std::clamp(-R(2, 0), Scalar(-1), Scalar(1)));
+      const Matrix3 Rb = Quaternion(truth.base_pose[6], truth.base_pose[3], truth.base_pose[4], truth.base_pose[5]).toRotationMatrix();
+      er.pitch0 = std::asin(std::clamp(-Rb(2, 0), Scalar(-1), Scalar(1)));
       events.push_back(er);
       ++next_event;
     }
@@ -456,10 +456,10 @@ int run(const Options& opt) {
 
     // Log the state after the step (true state: ground truth of the backend).
     const hardware::RobotReadingT<NA>& s = robot.read();
-    const Matrix3 R = Quaternion(s.base_pose[6], s.base_pose[3], s.base_pose[4], s.base_pose[5]).toRotationMatrix();
-    const Vector3 vel = R * s.base_twist.tail<3>();
-    const Scalar pitch = std::asin(std::clamp(-R(2, 0), Scalar(-1), Scalar(1)));
-    const Scalar roll = std::atan2(R(2, 1), R(2, 2)), yaw = std::atan2(R(1, 0), R(0, 0));
+    const Matrix3 Rs = Quaternion(s.base_pose[6], s.base_pose[3], s.base_pose[4], s.base_pose[5]).toRotationMatrix();
+    const Vector3 vel = Rs * s.base_twist.template tail<3>();
+    const Scalar pitch = std::asin(std::clamp(-Rs(2, 0), Scalar(-1), Scalar(1)));
+    const Scalar roll = std::atan2(Rs(2, 1), Rs(2, 2)), yaw = std::atan2(Rs(1, 0), Rs(0, 0));
     LogRow row{};
     row.t = float(t + dt);
     for (int i = 0; i < 3; ++i) {
@@ -512,7 +512,7 @@ int run(const Options& opt) {
       er.max_tick_us = std::max(er.max_tick_us, Scalar(us));
     }
     // Fallen: the pelvis tilted by more than 0.6 rad or dropped by more than 0.25 m.
-    if (std::acos(std::clamp(R(2, 2), Scalar(-1), Scalar(1))) > 0.6 || s.base_pose[2] < p0.z() - 0.25) {
+    if (std::acos(std::clamp(Rs(2, 2), Scalar(-1), Scalar(1))) > 0.6 || s.base_pose[2] < p0.z() - 0.25) {
       fell = true;
       t_fall = t + dt;
       if (!events.empty()) events.back().fell = true;

@@ -159,7 +159,7 @@ void registerRobot(const std::string& robot, B& (*get)()) {
       })->Unit(benchmark::kMicrosecond);
       benchmark::RegisterBenchmark((robot + "/" + f + "/" + mn + "/qp").c_str(), [ctrl, get](benchmark::State& st) {
         auto& b = get();
-        qpCase<M, std::remove_reference_t<decltype(*ctrl(b))>, Out, Refs>(st, *ctrl(b), b.q, b.v, b.ref);
+        qpCase<decltype(M)::value, std::remove_reference_t<decltype(*ctrl(b))>, Out, Refs>(st, *ctrl(b), b.q, b.v, b.ref);
       })->Unit(benchmark::kMicrosecond);
     };
     reg("RD", +[](B& b) -> RdC* { return b.rd.get(); });

@@ -287,7 +287,7 @@ WbcStatus Wbc<D, F, Stack>::tick(const Vec<NQ>& q, const Vec<NV>& v, const Refs&
   const TaskContext c = tickContext(ref);
   WbcStatus st = WbcStatus::InvalidMode;
   [&]<int... M>(std::integer_sequence<int, M...>) {
-    ((ref.mode == M ? (st = solveMode(std::get<M>(problems_), c, q, out), true) : false) || ...);
+    (void)((ref.mode == M ? (st = solveMode(std::get<M>(problems_), c, q, out), true) : false) || ...);
   }(std::make_integer_sequence<int, NMODES>{});
   return st;
 }
@@ -298,7 +298,7 @@ bool Wbc<D, F, Stack>::prepare(const Vec<NQ>& q, const Vec<NV>& v, const Refs& r
   computeKinematics(q, v);
   const TaskContext c = tickContext(ref);
   [&]<int... M>(std::integer_sequence<int, M...>) {
-    ((ref.mode == M ? (std::get<M>(problems_).fill(c, kin.H.data(), tasks_), true) : false) || ...);
+    (void)((ref.mode == M ? (std::get<M>(problems_).fill(c, kin.H.data(), tasks_), true) : false) || ...);
   }(std::make_integer_sequence<int, NMODES>{});
   return true;
 }

@@ -62,6 +62,10 @@ endif()
 # Warnings used for every target of ours (not propagated to users).
 set(SPWBC_WARNINGS -Wall -Wextra -Werror -Wno-error=deprecated-declarations)
 
+# The reference robots' controllers, compiled once and shared by the tests, benchmarks and examples.
+if(SPWBC_BUILD_TESTS OR SPWBC_BUILD_EXAMPLES OR SPWBC_BUILD_BENCHMARKS)
+  add_subdirectory(examples/reference_controllers)
+endif()
 if(SPWBC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

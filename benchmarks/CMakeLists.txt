@@ -12,14 +12,11 @@ foreach(src ${SPWBC_BENCH_SOURCES})
   endif()
 endforeach()
 
-# bench_rd_vs_fd links the reference controllers compiled once for the simulation example
-# (examples/sim/controller.cpp): the Table V benchmark needs the examples.
+# bench_rd_vs_fd links the reference controllers compiled once per build
+# (examples/reference_controllers) and the example's robot table (examples/sim/sim_robots.hpp).
 if(TARGET bench_rd_vs_fd)
   if(SPWBC_BUILD_EXAMPLES)
-    target_link_libraries(bench_rd_vs_fd PRIVATE biped_sim_controllers)
-    target_include_directories(bench_rd_vs_fd PRIVATE ${PROJECT_SOURCE_DIR}/examples/sim)
-    target_compile_definitions(bench_rd_vs_fd PRIVATE SPWBC_BIPED_MJCF="${PROJECT_SOURCE_DIR}/models/biped.xml"
-      SPWBC_HUMANOID_MJCF="${PROJECT_SOURCE_DIR}/models/humanoid.xml")
+    target_link_libraries(bench_rd_vs_fd PRIVATE spwbc_sim_controllers)
   else()
     set_target_properties(bench_rd_vs_fd PROPERTIES EXCLUDE_FROM_ALL ON)
   endif()

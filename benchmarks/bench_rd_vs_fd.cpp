@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "spwbc/robots/biped_stance.hpp"
-#include "sim_robots.hpp"  // the six controllers: extern templates, compiled in examples/sim/controller.cpp
+#include "sim_robots.hpp"  // the six controllers: extern templates, compiled in examples/reference_controllers
 #include "spwbc/wbc/hold_references.hpp"
 
 using namespace spwbc;

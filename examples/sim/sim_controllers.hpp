@@ -1,11 +1,8 @@
 #pragma once
 /// @file sim_controllers.hpp
 /// A small run-time interface over the controllers wbc::Wbc<D, F, Stack> for the simulation
-/// example. Each (robot, formulation) pair is instantiated in its own translation unit
-/// (controller.cpp compiled once per pair with SPWBC_SIM_ROBOT / SPWBC_SIM_FORMULATION, see
-/// CMakeLists.txt): one controller type instantiates one HQP per contact mode, so they compile in
-/// parallel and an edit of the example does not recompile them. A virtual interface is fine here
-/// (example code; not in include/).
+/// example (factories in sim_controllers.cpp; the controllers are compiled once, in
+/// spwbc_reference_controllers). A virtual interface is fine here (example code; not in include/).
 #include <spwbc/wbc/controller.hpp>
 
 #include <memory>

@@ -1,11 +1,12 @@
 #pragma once
 /// @file sim_robots.hpp
 /// The robots the simulation example can run: for each, its description, task stack, model
-/// factories, start pose, MJCF and the per-(robot, formulation) controller factories compiled in
-/// controller.cpp. A robot struct is all the simulation loop (sim_loop.hpp) knows of a robot.
+/// factories, start pose, MJCF and the per-(robot, formulation) controller factories
+/// (sim_controllers.cpp). A robot struct is all the simulation loop (sim_loop.hpp) knows of a robot.
 #include <spwbc/robots/biped_stance.hpp>
 #include <spwbc/robots/biped_wbc.hpp>
 #include <spwbc/robots/humanoid_wbc.hpp>
+#include <reference_controllers.hpp>  // the six controllers: extern templates
 
 #include <cstring>
 #include <memory>
@@ -79,15 +80,6 @@ std::unique_ptr<SimController<HumanoidD>> makehumanoidDMC(const Model<HumanoidD:
 
 }  // namespace spwbc::sim
 
-// Compiled once each, in controller.cpp (one translation unit per robot and formulation).
-#ifndef SPWBC_SIM_FORMULATION
-extern template class spwbc::wbc::Wbc<spwbc::sim::BipedD, spwbc::wbc::Formulation::RD, spwbc::robots::BipedStack>;
-extern template class spwbc::wbc::Wbc<spwbc::sim::BipedD, spwbc::wbc::Formulation::FD, spwbc::robots::BipedStack>;
-extern template class spwbc::wbc::Wbc<spwbc::sim::BipedD, spwbc::wbc::Formulation::DMC, spwbc::robots::BipedStack>;
-extern template class spwbc::wbc::Wbc<spwbc::sim::HumanoidD, spwbc::wbc::Formulation::RD, spwbc::robots::HumanoidStack>;
-extern template class spwbc::wbc::Wbc<spwbc::sim::HumanoidD, spwbc::wbc::Formulation::FD, spwbc::robots::HumanoidStack>;
-extern template class spwbc::wbc::Wbc<spwbc::sim::HumanoidD, spwbc::wbc::Formulation::DMC, spwbc::robots::HumanoidStack>;
-#endif
 
 namespace spwbc::sim {
 

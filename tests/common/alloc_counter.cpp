@@ -1,35 +1,88 @@
-// Counting global operator new/delete, linked into every test binary.
-// The no-heap tests read spwbc::test::allocationCount() before and after a hot path.
+// Counting allocation functions, linked into every test binary: the no-heap tests read
+// spwbc::test::allocationCount() before and after a hot path.
+//
+// Counted: global operator new (all forms) and the C allocation functions malloc, calloc, realloc,
+// aligned_alloc, posix_memalign and memalign, which this object defines for the whole executable
+// (glibc lets an executable interpose them; they forward to glibc's __libc_* implementations;
+// not under AddressSanitizer, which interposes them itself).
+// Eigen allocates with std::malloc, so a heap allocation inside code compiled without Eigen's
+// assertions (the Release-built controllers of spwbc_reference_controllers) is counted too.
 #include "alloc_counter.hpp"
 
+#include <cstddef>
 #include <cstdlib>
 #include <new>
+
+#if defined(__SANITIZE_ADDRESS__)
+#define SPWBC_COUNT_MALLOC 0  // AddressSanitizer owns malloc; only operator new is counted there
+#else
+#define SPWBC_COUNT_MALLOC 1
+#endif
+
+#if SPWBC_COUNT_MALLOC
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* __libc_memalign(std::size_t, std::size_t);
+}
+#endif
 
 namespace spwbc::test {
 namespace {
 std::atomic<long> g_allocations{0};
-}
+inline void count() { g_allocations.fetch_add(1, std::memory_order_relaxed); }
+}  // namespace
 long allocationCount() { return g_allocations.load(std::memory_order_relaxed); }
 }  // namespace spwbc::test
 
+#if SPWBC_COUNT_MALLOC
+extern "C" {
+void* malloc(std::size_t n) {
+  spwbc::test::count();
+  return __libc_malloc(n);
+}
+void* calloc(std::size_t n, std::size_t size) {
+  spwbc::test::count();
+  return __libc_calloc(n, size);
+}
+void* realloc(void* p, std::size_t n) {
+  spwbc::test::count();
+  return __libc_realloc(p, n);
+}
+void* memalign(std::size_t alignment, std::size_t n) {
+  spwbc::test::count();
+  return __libc_memalign(alignment, n);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t n) {
+  spwbc::test::count();
+  return __libc_memalign(alignment, n);
+}
+int posix_memalign(void** p, std::size_t alignment, std::size_t n) {
+  spwbc::test::count();
+  *p = __libc_memalign(alignment, n);
+  return *p ? 0 : 12;  // ENOMEM
+}
+}
+#endif
+
+// operator new: counted by the malloc above, or here where malloc is not ours.
+namespace {
+inline void* newBytes(std::size_t n) noexcept {
+  if (!SPWBC_COUNT_MALLOC) spwbc::test::count();
+  return std::malloc(n == 0 ? 1 : n);
+}
+}  // namespace
 void* operator new(std::size_t n) {
-  spwbc::test::g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  if (void* p = newBytes(n)) return p;
   throw std::bad_alloc();
 }
 void* operator new[](std::size_t n) {
-  spwbc::test::g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  if (void* p = newBytes(n)) return p;
   throw std::bad_alloc();
 }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  spwbc::test::g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return std::malloc(n == 0 ? 1 : n);
-}
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
-  spwbc::test::g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return std::malloc(n == 0 ? 1 : n);
-}
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept { return newBytes(n); }
+void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { return newBytes(n); }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }

@@ -1,11 +1,13 @@
 # The state-estimation layer (include/spwbc/estimation/): Jacobians vs finite differences,
 # synthetic runs (convergence, slip, dropouts, divergence), no heap, and a recorded MuJoCo run.
-spwbc_add_gtest(test_estimation SOURCES test_estimation.cpp LABELS unit)
-spwbc_add_gtest(test_estimation_nomalloc SOURCES test_estimation_nomalloc.cpp LABELS nomalloc)
+spwbc_add_gtest(test_estimation SOURCES test_estimation.cpp LABELS unit BINARY spwbc_tests_estimation)
+spwbc_add_gtest(test_estimation_nomalloc SOURCES test_estimation_nomalloc.cpp LABELS nomalloc BINARY spwbc_tests_estimation)
+target_include_directories(spwbc_tests_estimation PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 # The estimator on simulated sensors beside the RD-WBC controller in MuJoCo (label `mujoco`):
-# needs MuJoCo and the examples' controller library (examples/sim, biped_sim_controllers).
+# needs MuJoCo and the examples' controller library (examples/sim, spwbc_sim: the controllers of spwbc_reference_controllers).
 if(TARGET mujoco::mujoco AND SPWBC_BUILD_EXAMPLES)
   spwbc_add_gtest(test_estimation_mujoco SOURCES test_estimation_mujoco.cpp LABELS mujoco
-                  LIBS spwbc_sim biped_sim_controllers)
+                  LIBS spwbc_sim BINARY spwbc_tests_mujoco)
+  target_include_directories(spwbc_tests_mujoco PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endif()

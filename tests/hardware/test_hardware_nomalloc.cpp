@@ -13,21 +13,21 @@ namespace spwbc::hardware {
 namespace {
 
 using robots::BipedTree;
-constexpr int NA = kBipedNumActuated;
+constexpr int kNa = kBipedNumActuated;
 
 TEST(HardwareNoMalloc, OneTickOfEveryFunction) {
   const auto model = robots::makeBipedModel();
   const auto lm = robots::makeBipedLoopModel(model);
   static robots::BipedData data;
   static robots::BipedLoopData ld;
-  static SafetySupervisor<NA> sup(safetyConfig(model));
-  const Vec<NA> effort = actuatedLimits(model).effort;
+  static SafetySupervisor<kNa> sup(safetyConfig(model));
+  const Vec<kNa> effort = actuatedLimits(model).effort;
   Vec<39> q = robots::bipedStandingConfiguration();
   Vec<34> v = Vec<34>::Zero();
   RobotReading r;
   r.has_ground_truth = true;
   r.base_pose = q.head<7>();
-  for (int i = 0; i < NA; ++i) r.q_act[i] = q[actuated_q<BipedTree>[std::size_t(i)]];
+  for (int i = 0; i < kNa; ++i) r.q_act[i] = q[actuated_q<BipedTree>[std::size_t(i)]];
   r.q_act[4] = 0.2;  // the forward solver has work to do
   r.v_act.setConstant(0.1);
   JointCommand cmd;

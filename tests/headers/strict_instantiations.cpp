@@ -47,6 +47,10 @@ using namespace spwbc;
   const Vector3 c = jacobianCenterOfMass(model, data, q);
   return J.sum() + b.sum() + c.sum() + data.M.sum() + dv.sum() + axis_data.M.sum();
 }
+#if defined(__clang__)
+// GCC compiles the six reference controllers with these flags in the build itself
+// (examples/reference_controllers), at full optimisation; instantiating one again here would only
+// repeat that work.
 [[maybe_unused]] double instantiateController() {
   // the generic controller template on the biped (RD, its four contact modes; tests/wbc builds the rest)
   static const auto model = robots::makeBipedModel();
@@ -60,6 +64,9 @@ using namespace spwbc;
   rd.tick(q, Vec<34>::Zero(), ref, out);
   return out.tau.sum();
 }
+#else
+[[maybe_unused]] double instantiateController() { return 0; }
+#endif
 [[maybe_unused]] double instantiateEstimation() {
   static const auto model = robots::makeBipedModel();
   static const auto lm = robots::makeBipedLoopModel(model);

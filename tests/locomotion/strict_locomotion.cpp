@@ -1,5 +1,5 @@
-// Instantiates the locomotion templates under the strict flags of tests/headers
-// (-fno-exceptions -fno-rtti -Wall -Wextra -Werror -Wpedantic -Wshadow).
+// Instantiates the locomotion templates under the strict flags of tests/headers (-fno-exceptions
+// -fno-rtti -Wall -Wextra -Werror -Wpedantic -Wshadow), in its one strict translation unit.
 #include "spwbc/locomotion/planner.hpp"
 
 namespace {

@@ -9,6 +9,9 @@
 #include "spwbc/locomotion/swing.hpp"
 #include "test_utils.hpp"
 
+// The file's own scope: the layer's tests share one unity-built translation unit.
+namespace test_gait_swing_footstep {
+
 using namespace spwbc;
 using namespace spwbc::locomotion;
 
@@ -287,3 +290,4 @@ TEST(Footstep, AnalyticCases) {
   f = planFoothold(0, in, 0.1, 0.5, s);
   EXPECT_TRUE(f.p.allFinite());
 }
+}  // namespace test_gait_swing_footstep

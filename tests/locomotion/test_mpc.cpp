@@ -6,6 +6,9 @@
 #include "srb_sim.hpp"
 #include "test_utils.hpp"
 
+// The file's own scope: the layer's tests share one unity-built translation unit.
+namespace test_mpc {
+
 using namespace spwbc;
 using namespace spwbc::locomotion;
 
@@ -237,3 +240,4 @@ TEST(CentroidalMpc, FlightHasNoVariables) {
   const Vector3 c = Vector3(0, 0, 0.9) + Vector3(1.0, 0, 0.5) * t + 0.5 * t * t * mpc.model.gravity;
   EXPECT_LT((mpc.predictedState(kN).segment<3>(3) - c).norm(), 1e-12);
 }
+}  // namespace test_mpc

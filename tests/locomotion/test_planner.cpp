@@ -7,6 +7,9 @@
 #include "srb_sim.hpp"
 #include "test_utils.hpp"
 
+// The file's own scope: the layer's tests share one unity-built translation unit.
+namespace test_planner {
+
 using namespace spwbc;
 using namespace spwbc::locomotion;
 
@@ -82,3 +85,4 @@ TEST(NoMalloc, PlannerTickWithMpcScheduleAndSwing) {
   EXPECT_GT(solves, 100);
   EXPECT_TRUE(l.refs.body.p.allFinite());
 }
+}  // namespace test_planner

@@ -12,6 +12,9 @@
 #include "spwbc/robots/biped_stance.hpp"
 #include "test_utils.hpp"
 
+// The file's own scope: the layer's tests share one unity-built translation unit.
+namespace test_srb_full_model {
+
 using namespace spwbc;
 using namespace spwbc::locomotion;
 using robots::BipedTree;
@@ -170,3 +173,4 @@ TEST(SrbFullModel, MovingRobotCentroidalMomentumAndBias) {
   EXPECT_LT(e_h.value(), 1e-11);
   EXPECT_LT(e_c.value(), 1e-8);
 }
+}  // namespace test_srb_full_model

@@ -4,4 +4,5 @@
 if(NOT TARGET mujoco::mujoco)
   message(FATAL_ERROR "MuJoCo (libmujoco-dev) is required for the tests: bash scripts/deps.sh installs it")
 endif()
-spwbc_add_gtest(test_loops_mujoco SOURCES test_loops_mujoco.cpp LABELS mujoco LIBS spwbc_mujoco_testing)
+spwbc_add_gtest(test_loops_mujoco SOURCES test_loops_mujoco.cpp LABELS mujoco LIBS spwbc_mujoco_testing
+                BINARY spwbc_tests_mujoco)

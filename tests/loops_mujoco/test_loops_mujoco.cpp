@@ -21,6 +21,9 @@
 #include "mujoco_robots.hpp"
 #include "test_utils.hpp"
 
+// The file's own scope: the layer's tests share one unity-built translation unit.
+namespace test_loops_mujoco {
+
 namespace {
 
 using namespace spwbc;
@@ -205,3 +208,4 @@ TYPED_TEST(MujocoLoops, SettledPassiveJointsMatchForwardSolver) {
 }
 
 }  // namespace
+}  // namespace test_loops_mujoco

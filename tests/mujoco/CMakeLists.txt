@@ -13,7 +13,6 @@ target_compile_definitions(spwbc_mujoco_testing INTERFACE
   SPWBC_BIPED_MJCF="${PROJECT_SOURCE_DIR}/models/biped.xml"
   SPWBC_HUMANOID_MJCF="${PROJECT_SOURCE_DIR}/models/humanoid.xml")
 
-spwbc_add_gtest(test_mujoco_dynamics
-  SOURCES test_mujoco_dynamics.cpp
-  LABELS mujoco
-  LIBS spwbc_mujoco_testing)
+# The MuJoCo cross-checks of every layer share one unity-built binary (spwbc_tests_mujoco).
+spwbc_add_gtest(test_mujoco_dynamics SOURCES test_mujoco_dynamics.cpp LABELS mujoco LIBS spwbc_mujoco_testing
+                BINARY spwbc_tests_mujoco)

@@ -33,6 +33,9 @@
 #include "mujoco_robots.hpp"
 #include "test_utils.hpp"
 
+// The file's own scope: the layer's tests share one unity-built translation unit.
+namespace test_mujoco_dynamics {
+
 namespace {
 
 using namespace spwbc;
@@ -531,3 +534,4 @@ TYPED_TEST(MujocoDynamics, AllTermsMatchAtRandomStates) {
   // and holds the "no accuracy loss, <= 1e-12" claim.
   for (const WorstError* w : {&w_H, &w_nle, &w_pos, &w_vel, &w_jac, &w_acc}) EXPECT_LE(w->value(), 1e-13);
 }
+}  // namespace test_mujoco_dynamics

@@ -13,6 +13,9 @@
 #include "kkt_check.hpp"
 #include "test_utils.hpp"
 
+// The file's own scope: the QP tests share one unity-built translation unit (tests/CMakeLists.txt).
+namespace test_dense_qp {
+
 using spwbc::qp::DenseQp;
 using spwbc::qp::kInf;
 using spwbc::qp::QpStatus;
@@ -457,3 +460,4 @@ TEST(DenseQp, TightRedundantConstraintsAtTheUnconstrainedMinimum) {
   EXPECT_NEAR(qp.x()(1), 0.0, 1e-14);
   EXPECT_LT(qp.lambda().cwiseAbs().maxCoeff(), 1e-14);
 }
+}  // namespace test_dense_qp

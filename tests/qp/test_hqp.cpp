@@ -14,6 +14,9 @@
 #include "reference_hqp.hpp"
 #include "test_utils.hpp"
 
+// The file's own scope: the QP tests share one unity-built translation unit (tests/CMakeLists.txt).
+namespace test_hqp {
+
 using spwbc::qp::Hqp;
 using spwbc::qp::HqpDynamic;
 using spwbc::qp::kInf;
@@ -447,3 +450,4 @@ TEST(Hqp, IterationBudgetGivesMaxIterations) {
   h.settings.qp.max_iterations = spwbc::qp::QpSettings{}.max_iterations;
   EXPECT_EQ(h.solve(false), QpStatus::Optimal);
 }
+}  // namespace test_hqp

@@ -23,6 +23,9 @@
 #include "kkt_check.hpp"
 #include "test_utils.hpp"
 
+// The file's own scope: the QP tests share one unity-built translation unit (tests/CMakeLists.txt).
+namespace test_qp_fuzz {
+
 using spwbc::qp::DenseQp;
 using spwbc::qp::kInf;
 using spwbc::qp::QpStatus;
@@ -292,3 +295,4 @@ TEST(DenseQpFuzz, StatusNeverLies) {
   // every one of them.
   EXPECT_GE(c.infeasible_found, 4 * c.infeasible_problems - 4 * c.infeasible_problems / 1000);
 }
+}  // namespace test_qp_fuzz

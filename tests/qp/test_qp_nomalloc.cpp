@@ -1,13 +1,6 @@
 // No-heap proof for DenseQp::solve and Hqp::solve (cold and warm) at the paper's sizes: Eigen's
-// runtime malloc check (made fatal here even in Release, see below) plus the counting global
-// operator new of tests/common; both must stay silent inside the hot path.
-// Eigen's check is an eigen_assert, which NDEBUG disables; route it to abort() in this TU.
-#include <cstdlib>
-#define eigen_assert(x) \
-  do {                  \
-    if (!(x)) std::abort(); \
-  } while (false)
-
+// runtime malloc check (an eigen_assert, kept on in Release by the tests' -UNDEBUG) plus the
+// counting allocation functions of tests/common; both must stay silent inside the hot path.
 #include <spwbc/qp/dense_qp.hpp>
 #include <spwbc/qp/hqp.hpp>
 
@@ -18,6 +11,9 @@
 
 #include "alloc_counter.hpp"
 #include "test_utils.hpp"
+
+// The file's own scope: the QP tests share one unity-built translation unit (tests/CMakeLists.txt).
+namespace test_qp_nomalloc {
 
 using spwbc::qp::kInf;
 using spwbc::qp::Level;
@@ -127,3 +123,4 @@ TEST(QpNoMalloc, BadInputPathsAreHeapFreeToo) {
   EXPECT_EQ(allocs, 0);
   EXPECT_TRUE(h.solution().allFinite());
 }
+}  // namespace test_qp_nomalloc

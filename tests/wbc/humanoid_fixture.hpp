@@ -5,10 +5,8 @@
 #include "random_state.hpp"
 #include "spwbc/robots/humanoid_wbc.hpp"
 #include "wbc_checks.hpp"
-
-extern template class spwbc::wbc::Wbc<spwbc::robots::HumanoidDescription, spwbc::wbc::Formulation::RD, spwbc::robots::HumanoidStack>;
-extern template class spwbc::wbc::Wbc<spwbc::robots::HumanoidDescription, spwbc::wbc::Formulation::FD, spwbc::robots::HumanoidStack>;
-extern template class spwbc::wbc::Wbc<spwbc::robots::HumanoidDescription, spwbc::wbc::Formulation::DMC, spwbc::robots::HumanoidStack>;
+// The controllers: compiled once per build in spwbc_reference_controllers (extern templates).
+#include "reference_controllers.hpp"
 
 namespace spwbc::test {
 

@@ -8,6 +8,9 @@
 #include "alloc_counter.hpp"
 #include "humanoid_fixture.hpp"
 
+// The file's own scope: the layer's tests share one unity-built translation unit.
+namespace test_humanoid_wbc {
+
 using namespace spwbc;
 using namespace spwbc::test;
 using namespace spwbc::robots;
@@ -197,3 +200,4 @@ TEST(NoMalloc, HumanoidControllerTicks) {
   EXPECT_EQ(n, 0);
   EXPECT_EQ(ok, 12);
 }
+}  // namespace test_humanoid_wbc

@@ -6,6 +6,9 @@
 
 #include "wbc_fixture.hpp"
 
+// The file's own scope: the layer's tests share one unity-built translation unit.
+namespace test_serial_model {
+
 using namespace spwbc;
 using namespace spwbc::test;
 using namespace spwbc::robots;
@@ -82,3 +85,4 @@ TEST(SerialModel, LumpingKeepsMassAndCentreOfMassAndTheTorqueBoxIsTheClosedFormO
     EXPECT_NEAR(serial.effortLimit[ST::type::idx_v[std::size_t(pitch_body) + 1]], box[1], 1e-9);
   }
 }
+}  // namespace test_serial_model

@@ -4,6 +4,9 @@
 #include "spwbc/wbc/torque_conversion.hpp"
 #include "wbc_fixture.hpp"
 
+// The file's own scope: the layer's tests share one unity-built translation unit.
+namespace test_torque_conversion {
+
 using namespace spwbc;
 using namespace spwbc::test;
 using namespace spwbc::robots;
@@ -112,3 +115,4 @@ TEST(TorqueConversion, NtpeAndCpeAreSmallForLightRodsAndGrowWithRodMass) {
   EXPECT_GT(ntpe[1], 5 * ntpe[0]);
   EXPECT_GT(cpe[1], cpe[0]);
 }
+}  // namespace test_torque_conversion

@@ -6,6 +6,9 @@
 
 #include "wbc_fixture.hpp"
 
+// The file's own scope: the layer's tests share one unity-built translation unit.
+namespace test_wbc {
+
 using namespace spwbc;
 using namespace spwbc::test;
 using namespace spwbc::robots;
@@ -225,3 +228,4 @@ TEST(Wbc, BadInputGivesAStatusAndFallbackNeverNaN) {
   EXPECT_EQ(rd.tick(q, v, ref, out), wbc::WbcStatus::Ok);
   EXPECT_FALSE(out.fallback);
 }
+}  // namespace test_wbc

@@ -7,6 +7,9 @@
 #include "spwbc/hardware/state_update.hpp"
 #include "wbc_fixture.hpp"
 
+// The file's own scope: the layer's tests share one unity-built translation unit.
+namespace test_wbc_nomalloc {
+
 using namespace spwbc;
 using namespace spwbc::test;
 using namespace spwbc::robots;
@@ -86,3 +89,4 @@ TEST(NoMalloc, EstimatorStateUpdateAndControllerTick) {
   EXPECT_EQ(n, 0);
   EXPECT_EQ(ok, 20);
 }
+}  // namespace test_wbc_nomalloc

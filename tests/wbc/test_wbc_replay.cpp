@@ -8,6 +8,9 @@
 #include "reference_hqp.hpp"
 #include "wbc_fixture.hpp"
 
+// The file's own scope: the layer's tests share one unity-built translation unit.
+namespace test_wbc_replay {
+
 using namespace spwbc;
 using namespace spwbc::test;
 using namespace spwbc::robots;
@@ -67,3 +70,4 @@ TEST(Replay, RecordedBoundViolationRegression) {
     EXPECT_LE(viol, 1e-8);
   }
 }
+}  // namespace test_wbc_replay

@@ -7,11 +7,8 @@
 #include "wbc_checks.hpp"
 #include "spwbc/robots/biped_stance.hpp"
 #include "spwbc/robots/biped_wbc.hpp"
-
-// Instantiated once, in controllers_biped.cpp (compile time: one controller type is one HQP per mode).
-extern template class spwbc::wbc::Wbc<spwbc::robots::BipedDescription, spwbc::wbc::Formulation::RD, spwbc::robots::BipedStack>;
-extern template class spwbc::wbc::Wbc<spwbc::robots::BipedDescription, spwbc::wbc::Formulation::FD, spwbc::robots::BipedStack>;
-extern template class spwbc::wbc::Wbc<spwbc::robots::BipedDescription, spwbc::wbc::Formulation::DMC, spwbc::robots::BipedStack>;
+// The controllers: compiled once per build in spwbc_reference_controllers (extern templates).
+#include "reference_controllers.hpp"
 
 namespace spwbc::test {
 

@@ -1,9 +1,10 @@
 # Compiles SOURCE with CXX (syntax only) and passes if the compilation fails with the sentence given
 # on the source's first line ("// expect: <sentence>"): user-facing mistakes must be a static_assert
-# with a sentence, not a page of template errors.
+# with a sentence, not a page of template errors. -Wfatal-errors: the sentence must be the first
+# error, and the compiler stops there instead of instantiating the rest of the controller.
 file(STRINGS ${SOURCE} _first LIMIT_COUNT 1)
 string(REGEX REPLACE "^// expect: " "" _expect "${_first}")
-execute_process(COMMAND ${CXX} -std=c++20 -fsyntax-only -I${INCLUDE} -I${EIGEN} ${SOURCE}
+execute_process(COMMAND ${CXX} -std=c++20 -fsyntax-only -Wfatal-errors -I${INCLUDE} -I${EIGEN} ${SOURCE}
                 RESULT_VARIABLE _rc ERROR_VARIABLE _err OUTPUT_VARIABLE _out)
 if(_rc EQUAL 0)
   message(FATAL_ERROR "${SOURCE} compiled, but it should fail with: ${_expect}")

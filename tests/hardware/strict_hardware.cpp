@@ -1,7 +1,8 @@
 // Instantiates every template of include/spwbc/hardware/ on the reference biped (and the state
 // update on the humanoid, whose loops include a rank-deficient revolute closure) so that the strict
 // flags (-fno-exceptions -fno-rtti -Wall -Wextra -Werror -Wpedantic -Wshadow, g++-12 and
-// clang++-14) see real code. Syntax-only (CTest hardware_strict_<compiler>).
+// clang++-14) see real code. Syntax-only, in the one strict translation unit of tests/headers
+// (CTests headers_strict_<compiler>).
 #include <spwbc/hardware/hardware.hpp>
 #include <spwbc/robots/biped_hardware.hpp>
 #include <spwbc/robots/humanoid_loops.hpp>

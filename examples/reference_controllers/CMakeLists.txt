@@ -1,0 +1,18 @@
+# spwbc_reference_controllers: the six controllers of the reference robots (biped, humanoid × RD,
+# FD, DMC), compiled once per build (one translation unit per robot, Release flags) and linked by
+# the simulation example, bench_rd_vs_fd and the tests, which see them as extern templates
+# (reference_controllers.hpp). They are compiled with the strict header flags (-fno-exceptions
+# -fno-rtti -Wall -Wextra -Werror -Wpedantic -Wshadow): this build is GCC's strict check of the
+# whole controller stack (tests/headers checks the rest, and Clang's side of the controller).
+set(_objs)
+foreach(_robot Biped Humanoid)
+  add_library(spwbc_reference_controllers_${_robot} OBJECT reference_controllers.cpp)
+  target_link_libraries(spwbc_reference_controllers_${_robot} PRIVATE spwbc::spwbc)
+  target_compile_definitions(spwbc_reference_controllers_${_robot} PRIVATE SPWBC_REFERENCE_ROBOT=${_robot})
+  target_compile_options(spwbc_reference_controllers_${_robot} PRIVATE ${SPWBC_WARNINGS} -fno-exceptions -fno-rtti
+                         -Wpedantic -Wshadow)
+  list(APPEND _objs $<TARGET_OBJECTS:spwbc_reference_controllers_${_robot}>)
+endforeach()
+add_library(spwbc_reference_controllers STATIC ${_objs})
+target_include_directories(spwbc_reference_controllers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(spwbc_reference_controllers PUBLIC spwbc::spwbc)

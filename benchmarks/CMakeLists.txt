@@ -16,7 +16,10 @@ endforeach()
 # (examples/reference_controllers) and the example's robot table (examples/sim/sim_robots.hpp).
 if(TARGET bench_rd_vs_fd)
   if(SPWBC_BUILD_EXAMPLES)
-    target_link_libraries(bench_rd_vs_fd PRIVATE spwbc_sim_controllers)
+    target_link_libraries(bench_rd_vs_fd PRIVATE spwbc_reference_controllers)
+    target_include_directories(bench_rd_vs_fd PRIVATE ${PROJECT_SOURCE_DIR}/examples/sim)
+    target_compile_definitions(bench_rd_vs_fd PRIVATE SPWBC_BIPED_MJCF="${PROJECT_SOURCE_DIR}/models/biped.xml"
+      SPWBC_HUMANOID_MJCF="${PROJECT_SOURCE_DIR}/models/humanoid.xml")
   else()
     set_target_properties(bench_rd_vs_fd PROPERTIES EXCLUDE_FROM_ALL ON)
   endif()

@@ -7,7 +7,6 @@ if(NOT TARGET mujoco::mujoco)
 endif()
 set(SPWBC_CODEGEN_TARGET spwbc_codegen)  # tools/codegen, configured after tests/
 spwbc_add_gtest(test_codegen SOURCES test_codegen.cpp test_loop_roles.cpp LABELS "unit;mujoco;nomalloc" LIBS mujoco::mujoco)
-set_target_properties(test_codegen PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)  # one translation unit
 set(SPWBC_CODEGEN_MODELS fourbar fourbar_reversed knee_leg ankle ball_weld)
 spwbc_generate_model(TARGET test_codegen MJCF ${PROJECT_SOURCE_DIR}/models/biped.xml HEADER gen_biped.hpp NAMESPACE gen_biped)
 foreach(model ${SPWBC_CODEGEN_MODELS})

@@ -5,7 +5,7 @@ spwbc_add_gtest(test_estimation_nomalloc SOURCES test_estimation_nomalloc.cpp LA
 target_include_directories(spwbc_tests_estimation PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 # The estimator on simulated sensors beside the RD-WBC controller in MuJoCo (label `mujoco`):
-# needs MuJoCo and the examples' controller library (examples/sim, spwbc_sim: the controllers of spwbc_reference_controllers).
+# needs MuJoCo and the examples' controller library (examples/sim: spwbc_sim, with the controllers of spwbc_reference_controllers).
 if(TARGET mujoco::mujoco AND SPWBC_BUILD_EXAMPLES)
   spwbc_add_gtest(test_estimation_mujoco SOURCES test_estimation_mujoco.cpp LABELS mujoco
                   LIBS spwbc_sim BINARY spwbc_tests_mujoco)

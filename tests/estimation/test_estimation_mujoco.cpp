@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <mujoco_backend.hpp>
-#include <sim_controllers.hpp>
+#include <reference_controllers.hpp>
 #include <sim_robots.hpp>
 #include <sim_sensors.hpp>
 
@@ -53,7 +53,7 @@ MujocoErrors runStandingWithPushes(sim::ImuModel imu_model, const std::string& c
   }
   robot.resetTo(q0, Vec<34>::Zero());
   const auto params = robots::bipedParameters();
-  auto ctrl = sim::makebipedRD(model, loops, params);
+  auto ctrl = std::make_unique<robots::BipedRdWbc>(model, loops, params);  // spwbc_reference_controllers
 
   // References: the pelvis held at its start pose, the feet where they start, half the weight each.
   robots::BipedReferences ref = wbc::holdReferences(model, data, params, q0);

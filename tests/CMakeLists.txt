@@ -20,11 +20,10 @@ target_compile_options(spwbc_test_common PUBLIC $<$<CXX_COMPILER_ID:GNU>:-Wno-su
 # once per layer instead of once per file (compile cost: docs/benchmarks.md). Each source is still
 # its own CTest (a --gtest_filter over the suites the file defines).
 #
-# spwbc_test_binary(<binary> [LIBS <libs...>])
+# spwbc_test_binary(<binary>): the libraries its tests need come with spwbc_add_gtest(... LIBS).
 function(spwbc_test_binary binary)
-  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
   add_executable(${binary})
-  target_link_libraries(${binary} PRIVATE spwbc_test_common ${ARG_LIBS})
+  target_link_libraries(${binary} PRIVATE spwbc_test_common)
   set_target_properties(${binary} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
 endfunction()
 

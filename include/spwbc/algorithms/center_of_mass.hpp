@@ -44,17 +44,25 @@ Vector3 centerOfMass(const Model<Tree>& model, Data<Tree>& data, const Vec<Tree:
   return centerOfMass(model, data);
 }
 
+/// Jcom (3×NV, world) from the joint Jacobians data.J and the subtree masses / CoMs data.mass,
+/// data.com (computeJointJacobians or computeAllTerms, then centerOfMass): the file comment's
+/// Jcom[:, k] = m_sub(i) / m · (J_lin,k + J_ang,k × c_sub(i)).
+template <class Tree, class Out>
+void centerOfMassJacobianFromSubtrees(const Model<Tree>& model, const Data<Tree>& data, Out&& Jcom) {
+  const Scalar m = model.totalMass();
+  for (int k = 0; k < Tree::NV; ++k) {
+    const auto i = std::size_t(Tree::bodyOfV(k));
+    const Vector3 w = data.J.template block<3, 1>(0, k);
+    Jcom.col(k) = (data.mass[i] / m) * (data.J.template block<3, 1>(3, k) + w.cross(data.com[i]));
+  }
+}
+
 /// data.Jcom (3×NV, world) at q; also computes data.J, data.mass, data.com. Returns the CoM.
 template <class Tree>
 Vector3 jacobianCenterOfMass(const Model<Tree>& model, Data<Tree>& data, const Vec<Tree::NQ>& q) {
   computeJointJacobians(model, data, q);
   const Vector3 c = centerOfMass(model, data);
-  const Scalar m = model.totalMass();
-  for (int k = 0; k < Tree::NV; ++k) {
-    const auto i = std::size_t(Tree::bodyOfV(k));
-    const Vector3 w = data.J.template block<3, 1>(0, k);
-    data.Jcom.col(k) = (data.mass[i] / m) * (data.J.template block<3, 1>(3, k) + w.cross(data.com[i]));
-  }
+  centerOfMassJacobianFromSubtrees(model, data, data.Jcom);
   return c;
 }
 

@@ -117,28 +117,15 @@ struct Ankle2RSS1U {
   template <class Tree>
   static void addToModel(Model<Tree>& m, const Ankle2RSS1UGeometry& g, const Ankle2RSS1UInertias& in,
                          const char* const* names = nullptr) {
-    m.jointPlacement[pitch] = SE3(Matrix3::Identity(), g.ujoint);
-    m.axis[pitch] = Vector3::UnitY();
-    m.inertia[pitch] = in.cross;
-    m.jointPlacement[roll] = SE3();
-    m.axis[roll] = Vector3::UnitX();
-    m.inertia[roll] = in.foot;
-    auto lim = [&](int body, Scalar lo, Scalar hi, Scalar vel, Scalar eff) {
-      const int iq = Tree::idx_q[std::size_t(body)], iv = Tree::idx_v[std::size_t(body)];
-      m.lowerPositionLimit[iq] = lo;
-      m.upperPositionLimit[iq] = hi;
-      m.velocityLimit[iv] = vel;
-      m.effortLimit[iv] = eff;
-    };
-    lim(pitch, g.pitch_limits[0], g.pitch_limits[1], 15, 0);
-    lim(roll, g.roll_limits[0], g.roll_limits[1], 15, 0);
+    m.setJoint(pitch, SE3(Matrix3::Identity(), g.ujoint), Vector3::UnitY(), in.cross);
+    m.setJoint(roll, SE3(), Vector3::UnitX(), in.foot);
+    m.setJointLimits(pitch, g.pitch_limits[0], g.pitch_limits[1], 15, 0);
+    m.setJointLimits(roll, g.roll_limits[0], g.roll_limits[1], 15, 0);
     for (int i = 0; i < 2; ++i) {
-      m.jointPlacement[std::size_t(motor[i])] = SE3(Matrix3::Identity(), g.crank_pivot[i]);
-      m.axis[std::size_t(motor[i])] = g.crank_axis[i];
-      m.inertia[std::size_t(motor[i])] = in.crank[i];
+      m.setJoint(motor[i], SE3(Matrix3::Identity(), g.crank_pivot[i]), g.crank_axis[i], in.crank[i]);
       m.jointPlacement[std::size_t(rod[i])] = SE3(rodFrame(g, i), g.crank_length[i] * g.crank_zero_dir[i]);
       m.inertia[std::size_t(rod[i])] = in.rod[i];
-      lim(motor[i], g.motor_limits[i][0], g.motor_limits[i][1], g.motor_velocity[i], g.motor_effort[i]);
+      m.setJointLimits(motor[i], g.motor_limits[i][0], g.motor_limits[i][1], g.motor_velocity[i], g.motor_effort[i]);
       const int iq = Tree::idx_q[std::size_t(rod[i])], iv = Tree::idx_v[std::size_t(rod[i])];
       m.lowerPositionLimit.template segment<4>(iq).setConstant(-1.0);
       m.upperPositionLimit.template segment<4>(iq).setConstant(1.0);

@@ -61,25 +61,15 @@ struct ParallelogramKnee {
     const Vector3 Y = Vector3::UnitY();
     const Scalar r = g.crank_length;
     const Vector3 ground = g.knee_center - g.motor_pivot;  // coupler vector C → S
-    m.jointPlacement[knee] = SE3(Matrix3::Identity(), g.knee_center);
-    m.axis[knee] = Y;
-    m.inertia[knee] = Inertia::FromMassComInertia(shank_mass, Vector3(0, 0, -0.12), Vector3(0.03, 0.03, 0.004).asDiagonal());
-    m.jointPlacement[motor] = SE3(Matrix3::Identity(), g.motor_pivot);
-    m.axis[motor] = Y;
-    m.inertia[motor] = Inertia::FromMassComInertia(link_mass, 0.5 * r * g.crank_zero_dir, Vector3::Constant(1e-6).asDiagonal());
-    m.jointPlacement[coupler] = SE3(Matrix3::Identity(), r * g.crank_zero_dir);
-    m.axis[coupler] = Y;
-    m.inertia[coupler] = Inertia::FromMassComInertia(link_mass, 0.5 * ground, Vector3::Constant(1e-6).asDiagonal());
-    auto lim = [&](int body, Scalar lo, Scalar hi, Scalar eff) {
-      const int iq = Tree::idx_q[std::size_t(body)], iv = Tree::idx_v[std::size_t(body)];
-      m.lowerPositionLimit[iq] = lo;
-      m.upperPositionLimit[iq] = hi;
-      m.velocityLimit[iv] = 15;
-      m.effortLimit[iv] = eff;
-    };
-    lim(knee, g.knee_limits[0], g.knee_limits[1], 0);
-    lim(motor, g.knee_limits[0] - 0.1, g.knee_limits[1] + 0.1, 200);
-    lim(coupler, -g.knee_limits[1] - 0.1, -g.knee_limits[0] + 0.1, 0);
+    m.setJoint(knee, SE3(Matrix3::Identity(), g.knee_center), Y,
+               Inertia::FromMassComInertia(shank_mass, Vector3(0, 0, -0.12), Vector3(0.03, 0.03, 0.004).asDiagonal()));
+    m.setJoint(motor, SE3(Matrix3::Identity(), g.motor_pivot), Y,
+               Inertia::FromMassComInertia(link_mass, 0.5 * r * g.crank_zero_dir, Vector3::Constant(1e-6).asDiagonal()));
+    m.setJoint(coupler, SE3(Matrix3::Identity(), r * g.crank_zero_dir), Y,
+               Inertia::FromMassComInertia(link_mass, 0.5 * ground, Vector3::Constant(1e-6).asDiagonal()));
+    m.setJointLimits(knee, g.knee_limits[0], g.knee_limits[1], 15, 0);
+    m.setJointLimits(motor, g.knee_limits[0] - 0.1, g.knee_limits[1] + 0.1, 15, 200);
+    m.setJointLimits(coupler, -g.knee_limits[1] - 0.1, -g.knee_limits[0] + 0.1, 15, 0);
   }
 
   template <class LS>

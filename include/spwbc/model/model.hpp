@@ -43,6 +43,22 @@ struct Model {
     for (auto& n : names) n = "";
   }
 
+  /// Joint i's placement in its parent, its axis (revolute joints) and body i's inertia.
+  void setJoint(int i, const SE3& placement, const Vector3& joint_axis, const Inertia& body_inertia) {
+    jointPlacement[std::size_t(i)] = placement;
+    axis[std::size_t(i)] = joint_axis;
+    inertia[std::size_t(i)] = body_inertia;
+  }
+  /// Limits of body i's one-DoF joint: position [lo, hi] (at its q index), velocity and effort
+  /// (at its v index; effort 0 for a passive joint).
+  void setJointLimits(int i, Scalar lo, Scalar hi, Scalar velocity, Scalar effort) {
+    const int iq = Tree::idx_q[std::size_t(i)], iv = Tree::idx_v[std::size_t(i)];
+    lowerPositionLimit[iq] = lo;
+    upperPositionLimit[iq] = hi;
+    velocityLimit[iv] = velocity;
+    effortLimit[iv] = effort;
+  }
+
   /// Body index of `name`, or -1 if there is none.
   int bodyId(const char* name) const {
     for (int i = 0; i < NB; ++i)

@@ -132,6 +132,26 @@ inline BipedGeometry bipedGeometry() {
   return g;
 }
 
+namespace detail {
+/// The reference leg's hip, side 0 left / 1 right: yaw, roll and pitch joints (placements, axes,
+/// inertias, limits) below the pelvis. The biped's and the humanoid's.
+template <class Tree>
+void addReferenceHip(Model<Tree>& m, int side, int hip_yaw, int hip_roll, int hip_pitch) {
+  using D = BipedDimensions;
+  const Scalar s = side == 0 ? 1.0 : -1.0;
+  auto at = [](const Vector3& p) { return SE3(Matrix3::Identity(), p); };
+  m.setJoint(hip_yaw, at(Vector3(0, s * D::hip_y, D::hip_yaw_z)), Vector3::UnitZ(),
+             boxLike(1.5, Vector3(0, 0, -0.04), 0.002, 0.002, 0.002));
+  m.setJoint(hip_roll, at(Vector3(0, 0, D::hip_roll_z)), Vector3::UnitX(),
+             boxLike(2.0, Vector3(0, 0, -0.02), 0.003, 0.003, 0.003));
+  m.setJoint(hip_pitch, at(Vector3(0, 0, D::hip_pitch_z)), Vector3::UnitY(),
+             boxLike(4.5, Vector3(0, 0.0, -0.15), 0.06, 0.06, 0.008));
+  m.setJointLimits(hip_yaw, -0.6, 0.6, 12, 150);
+  m.setJointLimits(hip_roll, -0.5, 0.5, 12, 150);
+  m.setJointLimits(hip_pitch, -2.0, 0.6, 15, 150);
+}
+}  // namespace detail
+
 /// Builds the reference biped Model (placements, axes, inertias, limits, names).
 inline BipedModel makeBipedModel() {
   using D = BipedDimensions;
@@ -145,33 +165,14 @@ inline BipedModel makeBipedModel() {
   m.lowerPositionLimit.head<7>() << -1, -1, 0.5, -1, -1, -1, -1;
   m.upperPositionLimit.head<7>() << 1, 1, 1.2, 1, 1, 1, 1;
 
-  const Vector3 X = Vector3::UnitX(), Y = Vector3::UnitY(), Z = Vector3::UnitZ();
   for (int side = 0; side < 2; ++side) {
-    const Scalar s = side == 0 ? 1.0 : -1.0;
-    auto set = [&](int body, const Vector3& pos, const Vector3& axis, const Inertia& Y_) {
-      m.jointPlacement[std::size_t(body)] = SE3(Matrix3::Identity(), pos);
-      m.axis[std::size_t(body)] = axis;
-      m.inertia[std::size_t(body)] = Y_;
-    };
-    set(B::hip_yaw[side], Vector3(0, s * D::hip_y, D::hip_yaw_z), Z, detail::boxLike(1.5, Vector3(0, 0, -0.04), 0.002, 0.002, 0.002));
-    set(B::hip_roll[side], Vector3(0, 0, D::hip_roll_z), X, detail::boxLike(2.0, Vector3(0, 0, -0.02), 0.003, 0.003, 0.003));
-    set(B::hip_pitch[side], Vector3(0, 0, D::hip_pitch_z), Y, detail::boxLike(4.5, Vector3(0, 0.0, -0.15), 0.06, 0.06, 0.008));
-    set(B::knee[side], Vector3(0, 0, -D::thigh), Y, detail::boxLike(2.6, Vector3(0, 0, -0.12), 0.03, 0.03, 0.004));
+    detail::addReferenceHip(m, side, B::hip_yaw[side], B::hip_roll[side], B::hip_pitch[side]);
+    m.setJoint(B::knee[side], SE3(Matrix3::Identity(), Vector3(0, 0, -D::thigh)), Vector3::UnitY(),
+               detail::boxLike(2.6, Vector3(0, 0, -0.12), 0.03, 0.03, 0.004));
+    m.setJointLimits(B::knee[side], 0.0, 2.3, 15, 200);
     // The ankle: the 2RSS-1U template (placements, axes, box / slender-rod inertias, limits).
     if (side == 0) BipedAnkleL::addToModel(m, geo.ankle[side], ankleBoxInertias(geo.ankle[side]));
     else BipedAnkleR::addToModel(m, geo.ankle[side], ankleBoxInertias(geo.ankle[side]));
-    // Limits (q index = v index + 1 for the joints after the free-flyer, except the ball joints).
-    auto lim = [&](int body, Scalar lo, Scalar hi, Scalar vel, Scalar eff) {
-      const int iq = BipedTree::idx_q[std::size_t(body)], iv = BipedTree::idx_v[std::size_t(body)];
-      m.lowerPositionLimit[iq] = lo;
-      m.upperPositionLimit[iq] = hi;
-      m.velocityLimit[iv] = vel;
-      m.effortLimit[iv] = eff;
-    };
-    lim(B::hip_yaw[side], -0.6, 0.6, 12, 150);
-    lim(B::hip_roll[side], -0.5, 0.5, 12, 150);
-    lim(B::hip_pitch[side], -2.0, 0.6, 15, 150);
-    lim(B::knee[side], 0.0, 2.3, 15, 200);
   }
   m.velocityLimit.head<6>().setConstant(10);
   return m;

@@ -142,7 +142,6 @@ inline HumanoidGeometry humanoidGeometry() {
 
 /// Builds the humanoid Model (placements, axes, inertias, limits, names). Total mass 60.0 kg.
 inline HumanoidModel makeHumanoidModel() {
-  using D = BipedDimensions;
   using A = HumanoidArmDimensions;
   using B = HumanoidBodies;
   HumanoidModel m;
@@ -157,26 +156,11 @@ inline HumanoidModel makeHumanoidModel() {
 
   const Vector3 X = Vector3::UnitX(), Y = Vector3::UnitY(), Z = Vector3::UnitZ();
   auto set = [&](int body, const Vector3& pos, const Vector3& axis, const Inertia& Y_) {
-    m.jointPlacement[std::size_t(body)] = SE3(Matrix3::Identity(), pos);
-    m.axis[std::size_t(body)] = axis;
-    m.inertia[std::size_t(body)] = Y_;
-  };
-  auto lim = [&](int body, Scalar lo, Scalar hi, Scalar vel, Scalar eff) {
-    const int iq = HumanoidTree::idx_q[std::size_t(body)], iv = HumanoidTree::idx_v[std::size_t(body)];
-    m.lowerPositionLimit[iq] = lo;
-    m.upperPositionLimit[iq] = hi;
-    m.velocityLimit[iv] = vel;
-    m.effortLimit[iv] = eff;
+    m.setJoint(body, SE3(Matrix3::Identity(), pos), axis, Y_);
   };
   for (int side = 0; side < 2; ++side) {
     const Scalar s = side == 0 ? 1.0 : -1.0;
-    // Hips: the biped's.
-    set(B::hip_yaw[side], Vector3(0, s * D::hip_y, D::hip_yaw_z), Z, detail::boxLike(1.5, Vector3(0, 0, -0.04), 0.002, 0.002, 0.002));
-    set(B::hip_roll[side], Vector3(0, 0, D::hip_roll_z), X, detail::boxLike(2.0, Vector3(0, 0, -0.02), 0.003, 0.003, 0.003));
-    set(B::hip_pitch[side], Vector3(0, 0, D::hip_pitch_z), Y, detail::boxLike(4.5, Vector3(0, 0.0, -0.15), 0.06, 0.06, 0.008));
-    lim(B::hip_yaw[side], -0.6, 0.6, 12, 150);
-    lim(B::hip_roll[side], -0.5, 0.5, 12, 150);
-    lim(B::hip_pitch[side], -2.0, 0.6, 15, 150);
+    detail::addReferenceHip(m, side, B::hip_yaw[side], B::hip_roll[side], B::hip_pitch[side]);  // the biped's
     // Knee (shank 2.6 kg, crank and coupler 30 g each) and ankle: the templates.
     auto mechanisms = [&](auto leg) {
       using Leg = decltype(leg);
@@ -190,10 +174,10 @@ inline HumanoidModel makeHumanoidModel() {
     set(B::shoulder_roll[side], Vector3(0, s * A::roll_y, 0), X, detail::boxLike(0.4, Vector3(0, 0, -0.02), 4e-4, 4e-4, 4e-4));
     set(B::shoulder_yaw[side], Vector3(0, 0, A::yaw_z), Z, detail::boxLike(1.0, Vector3(0, 0, -0.10), 6e-3, 6e-3, 8e-4));
     set(B::elbow[side], Vector3(0, 0, -A::upper_arm), Y, detail::boxLike(0.7, Vector3(0, 0, -0.10), 4e-3, 4e-3, 5e-4));
-    lim(B::shoulder_pitch[side], -3.0, 1.5, 12, 40);
-    lim(B::shoulder_roll[side], side == 0 ? -0.2 : -2.5, side == 0 ? 2.5 : 0.2, 12, 40);
-    lim(B::shoulder_yaw[side], -1.5, 1.5, 12, 20);
-    lim(B::elbow[side], -2.3, 0.0, 12, 30);
+    m.setJointLimits(B::shoulder_pitch[side], -3.0, 1.5, 12, 40);
+    m.setJointLimits(B::shoulder_roll[side], side == 0 ? -0.2 : -2.5, side == 0 ? 2.5 : 0.2, 12, 40);
+    m.setJointLimits(B::shoulder_yaw[side], -1.5, 1.5, 12, 20);
+    m.setJointLimits(B::elbow[side], -2.3, 0.0, 12, 30);
   }
   return m;
 }

@@ -63,6 +63,16 @@ struct ControllerSettings {
   int fallback_hold_ticks = 20;       ///< ticks the last good torques are held on failure, then zero
   Scalar quaternion_tolerance = 1e-3; ///< | |q_base| − 1 | above which the state is InvalidInput
   Scalar rotation_tolerance = 1e-6;   ///< ‖RᵀR − I‖∞ of a reference rotation above which it is invalid
+  /// Bounds past which a finite input is absurd (InvalidInput); far beyond any motion of a legged
+  /// robot, they catch unit errors, garbage and overflow, not aggressive but real references.
+  Scalar velocity_limit_factor = 10;          ///< |v_i| > factor · Model::velocityLimit[i]
+  Scalar max_reference_position = 1e3;        ///< |p| of a frame / CoM reference [m]
+  Scalar max_reference_velocity = 1e2;        ///< |twist|, |v| references [m/s, rad/s]
+  Scalar max_reference_acceleration = 1e4;    ///< |accel| feed-forward [m/s², rad/s²]
+  Scalar max_reference_wrench_factor = 10;    ///< |wrench| reference / (total weight)
+  /// ‖φ_l(q)‖∞ (eqs. 1-2, m and rad) above which the loops count as open (LoopsOpen): the
+  /// controller linearises the loops about a closed q (MuJoCo's soft loops stay below 1e-4).
+  Scalar max_loop_residual = 1e-2;
 };
 
 namespace detail {
@@ -214,6 +224,8 @@ class Wbc {
   static constexpr std::array<int, std::size_t(NCT)> contact_dim_ = D::Contacts::dim;
 
   WbcStatus checkInputs(const Vec<NQ>& q, const Vec<NV>& v, const Refs& ref) const;
+  /// After computeKinematics: LoopsOpen if the state's loops are far from closed.
+  WbcStatus checkClosure() const;
 
   TaskContext tickContext(const Refs& ref) const;
 
@@ -252,6 +264,10 @@ void Wbc<D, F, Stack>::computeKinematics(const Vec<NQ>& q, const Vec<NV>& v) {
   if constexpr (kDmc) {
     serialState<Loops>(q, v, qs_, vs_);
     computeWbcKinematics<D>(*pmodel_, data, qs_, vs_, frame_body_, params_, Stack::needs_com, kin);
+    if constexpr (Loops::NC > 0) {  // the full model's loops at q: closure check and mapToMotors
+      computeJointJacobians(model_, full_data_, q);
+      computeLoopJacobian(model_, full_data_, loops_, full_loop_data_);
+    }
   } else {
     computeWbcKinematics<D>(*pmodel_, data, q, v, frame_body_, params_, Stack::needs_com, kin);
     if constexpr (PLoops::NC > 0) {
@@ -284,6 +300,10 @@ WbcStatus Wbc<D, F, Stack>::tick(const Vec<NQ>& q, const Vec<NV>& v, const Refs&
     return out.status;
   }
   computeKinematics(q, v);
+  if (const WbcStatus cl = checkClosure(); cl != WbcStatus::Ok) {
+    fallback_.apply(out, cl, settings.fallback_hold_ticks);
+    return out.status;
+  }
   const TaskContext c = tickContext(ref);
   WbcStatus st = WbcStatus::InvalidMode;
   [&]<int... M>(std::integer_sequence<int, M...>) {
@@ -296,6 +316,7 @@ template <RobotDescription D, Formulation F, class Stack>
 bool Wbc<D, F, Stack>::prepare(const Vec<NQ>& q, const Vec<NV>& v, const Refs& ref) {
   if (checkInputs(q, v, ref) != WbcStatus::Ok || !ok_) return false;
   computeKinematics(q, v);
+  if (checkClosure() != WbcStatus::Ok) return false;
   const TaskContext c = tickContext(ref);
   [&]<int... M>(std::integer_sequence<int, M...>) {
     (void)((ref.mode == M ? (std::get<M>(problems_).fill(c, kin.H.data(), tasks_), true) : false) || ...);
@@ -313,8 +334,29 @@ WbcStatus Wbc<D, F, Stack>::checkInputs(const Vec<NQ>& q, const Vec<NV>& v, cons
   if (std::abs(q.template segment<4>(3).norm() - 1.0) > settings.quaternion_tolerance) return WbcStatus::InvalidInput;
   for (const auto& f : ref.frame)
     if (!detail::isRotation(f.R, settings.rotation_tolerance)) return WbcStatus::InvalidInput;
+  if ((v.cwiseAbs() - settings.velocity_limit_factor * model_.velocityLimit).maxCoeff() > 0) return WbcStatus::InvalidInput;
+  const Scalar pmax = settings.max_reference_position, vmax = settings.max_reference_velocity,
+               amax = settings.max_reference_acceleration;
+  bool sane = ref.v.cwiseAbs().maxCoeff() <= vmax;
+  auto saneFrame = [&](const FrameReference& f) {
+    return f.p.cwiseAbs().maxCoeff() <= pmax && f.twist.cwiseAbs().maxCoeff() <= vmax &&
+           f.accel.cwiseAbs().maxCoeff() <= amax;
+  };
+  for (const auto& f : ref.frame) sane = sane && saneFrame(f);
+  sane = sane && saneFrame(ref.com);
+  const Scalar wmax = settings.max_reference_wrench_factor * model_.totalMass() * model_.gravity.norm();
+  for (const auto& w : ref.wrench) sane = sane && w.cwiseAbs().maxCoeff() <= wmax;
+  if (!sane) return WbcStatus::InvalidInput;
   if (ref.mode < 0 || ref.mode >= NMODES) return WbcStatus::InvalidMode;
   return WbcStatus::Ok;
+}
+
+template <RobotDescription D, Formulation F, class Stack>
+WbcStatus Wbc<D, F, Stack>::checkClosure() const {
+  Scalar r = 0;  // NaN-safe: a NaN residual fails the comparison below
+  if constexpr (kDmc && Loops::NC > 0) r = full_loop_data_.phi.cwiseAbs().maxCoeff();
+  else if constexpr (!kDmc && PLoops::NC > 0) r = loop_data.phi.cwiseAbs().maxCoeff();
+  return r <= settings.max_loop_residual ? WbcStatus::Ok : WbcStatus::LoopsOpen;
 }
 
 template <RobotDescription D, Formulation F, class Stack>
@@ -387,8 +429,7 @@ bool Wbc<D, F, Stack>::mapToMotors(const Vec<NQ>& q, const Vec<NPA>& tau_s, Vec<
     }();
     Vec<Map::NAP> tm = Vec<Map::NAP>::Zero();
     if constexpr (Map::NS > 0) {
-      computeJointJacobians(model_, full_data_, q);
-      computeLoopJacobian(model_, full_data_, loops_, full_loop_data_);
+      (void)q;  // full_loop_data_ holds J_l at q (computeKinematics)
       if (!map_.compute(loops_, full_loop_data_)) return false;
       Vec<Map::NS> ts;
       for (int s = 0; s < Map::NS; ++s) ts[s] = tau_s[serial_pos[std::size_t(Map::serial_v[std::size_t(s)])]];

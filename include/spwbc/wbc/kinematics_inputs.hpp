@@ -13,9 +13,7 @@
 #include "spwbc/algorithms/all_terms.hpp"
 #include "spwbc/algorithms/bias_acceleration.hpp"
 #include "spwbc/algorithms/center_of_mass.hpp"
-#include "spwbc/algorithms/crba.hpp"
 #include "spwbc/algorithms/jacobian.hpp"
-#include "spwbc/algorithms/rnea.hpp"
 #include "spwbc/wbc/description.hpp"
 
 namespace spwbc::wbc {
@@ -72,13 +70,8 @@ void computeWbcKinematics(const Model<Tree>& model, Data<Tree>& data, const Vec<
     k.twist[fs] = k.J[fs] * v;
   }
   if (com) {
-    const Scalar m = model.totalMass();
     k.com = centerOfMass(model, data);  // subtree masses / CoMs from data.oMi
-    for (int j = 0; j < Tree::NV; ++j) {
-      const auto i = std::size_t(Tree::bodyOfV(j));
-      const Vector3 w = data.J.template block<3, 1>(0, j);
-      k.Jcom.col(j) = (data.mass[i] / m) * (data.J.template block<3, 1>(3, j) + w.cross(data.com[i]));
-    }
+    centerOfMassJacobianFromSubtrees(model, data, k.Jcom);
     k.com_vel = k.Jcom * v;
   }
   for (int f = 0; f < D::Frames::N; ++f) {

@@ -11,7 +11,10 @@ enum class WbcStatus : std::uint8_t {
                     ///< so level 0 (dynamics, contacts, torque and friction limits) still holds
   NonFiniteInput,   ///< NaN/Inf in the state or the references: fallback torques
   InvalidInput,     ///< finite but invalid input (a base quaternion far from unit norm, a reference
-                    ///< rotation that is not a rotation): fallback torques
+                    ///< rotation that is not a rotation, joint speeds or references beyond the
+                    ///< ControllerSettings bounds): fallback torques
+  LoopsOpen,        ///< the state's loop-closure residual φ_l(q) (eqs. 1-2) exceeds
+                    ///< ControllerSettings::max_loop_residual: fallback torques
   InvalidMode,      ///< the references' contact mode is not a mode of the description: fallback
   QpFailed,         ///< the HQP returned a failure status at level 0: fallback torques
   NonFiniteOutput,  ///< the solution produced non-finite torques (should not happen): fallback
@@ -24,6 +27,7 @@ constexpr const char* to_string(WbcStatus s) {
     case WbcStatus::Degraded: return "degraded";
     case WbcStatus::NonFiniteInput: return "non-finite-input";
     case WbcStatus::InvalidInput: return "invalid-input";
+    case WbcStatus::LoopsOpen: return "loops-open";
     case WbcStatus::InvalidMode: return "invalid-mode";
     case WbcStatus::QpFailed: return "qp-failed";
     case WbcStatus::NonFiniteOutput: return "non-finite-output";

@@ -9,3 +9,10 @@ endforeach()
 
 # The MuJoCo backend of the hardware interface (INTERFACE target spwbc_sim, only with MuJoCo).
 add_subdirectory(sim)
+# firmware_loop runs a reference controller: linked from the library compiled once per build.
+target_link_libraries(firmware_loop PRIVATE spwbc_reference_controllers)
+if(SPWBC_BUILD_TESTS)
+  # Statuses and commands only (exit code); the loop's timing is reported, never asserted.
+  add_test(NAME firmware_loop_quick COMMAND firmware_loop --ticks 2000)
+  set_tests_properties(firmware_loop_quick PROPERTIES LABELS "example;quick" TIMEOUT 300)
+endif()

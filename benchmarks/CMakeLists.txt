@@ -24,6 +24,10 @@ if(TARGET bench_rd_vs_fd)
     set_target_properties(bench_rd_vs_fd PROPERTIES EXCLUDE_FROM_ALL ON)
   endif()
 endif()
+# bench_estimation takes the filter (BloeschEkf<2>) from the same library.
+if(TARGET bench_estimation)
+  target_link_libraries(bench_estimation PRIVATE spwbc_reference_controllers)
+endif()
 # bench_dynamics times MuJoCo's corresponding stages side by side when MuJoCo is available.
 if(TARGET mujoco::mujoco)
   target_link_libraries(bench_dynamics PRIVATE mujoco::mujoco)

@@ -7,6 +7,8 @@
 #include <spwbc/estimation/estimation.hpp>
 #include <spwbc/robots/biped_stance.hpp>
 
+#include "reference_estimator.hpp"  // BloeschEkf<2>: compiled once in spwbc_reference_controllers
+
 #include <cmath>
 
 namespace {

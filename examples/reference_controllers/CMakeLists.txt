@@ -1,5 +1,5 @@
 # spwbc_reference_controllers: the six controllers of the reference robots (biped, humanoid × RD,
-# FD, DMC), compiled once per build (one translation unit per robot, Release flags) and linked by
+# FD, DMC) and their two-foot base estimator, compiled once per build (one translation unit per robot, Release flags) and linked by
 # the simulation example, bench_rd_vs_fd and the tests, which see them as extern templates
 # (reference_controllers.hpp). They are compiled with the strict header flags (-fno-exceptions
 # -fno-rtti -Wall -Wextra -Werror -Wpedantic -Wshadow): this build is GCC's strict check of the
@@ -13,6 +13,10 @@ foreach(_robot Biped Humanoid)
                          -Wpedantic -Wshadow)
   list(APPEND _objs $<TARGET_OBJECTS:spwbc_reference_controllers_${_robot}>)
 endforeach()
+add_library(spwbc_reference_estimator OBJECT reference_estimator.cpp)
+target_link_libraries(spwbc_reference_estimator PRIVATE spwbc::spwbc)
+target_compile_options(spwbc_reference_estimator PRIVATE ${SPWBC_WARNINGS} -fno-exceptions -fno-rtti -Wpedantic -Wshadow)
+list(APPEND _objs $<TARGET_OBJECTS:spwbc_reference_estimator>)
 add_library(spwbc_reference_controllers STATIC ${_objs})
 target_include_directories(spwbc_reference_controllers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(spwbc_reference_controllers PUBLIC spwbc::spwbc)

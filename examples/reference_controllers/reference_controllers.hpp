@@ -5,8 +5,11 @@
 /// (library spwbc_reference_controllers), and the simulation example, the benchmarks and the tests
 /// link that library instead of compiling a controller again. This is also the pattern for a
 /// firmware: one .cpp holds `template class wbc::Wbc<...>;`, every other file sees this header.
+/// The two-foot base estimator likewise (reference_estimator.hpp).
 #include <spwbc/robots/biped_wbc.hpp>
 #include <spwbc/robots/humanoid_wbc.hpp>
+
+#include "reference_estimator.hpp"
 
 #ifndef SPWBC_REFERENCE_CONTROLLERS_INSTANTIATE
 extern template class spwbc::wbc::Wbc<spwbc::robots::BipedDescription, spwbc::wbc::Formulation::RD, spwbc::robots::BipedStack>;

@@ -1,6 +1,8 @@
 # The state-estimation layer (include/spwbc/estimation/): Jacobians vs finite differences,
 # synthetic runs (convergence, slip, dropouts, divergence), no heap, and a recorded MuJoCo run.
-spwbc_add_gtest(test_estimation SOURCES test_estimation.cpp LABELS unit BINARY spwbc_tests_estimation)
+# The filter itself (BloeschEkf<2>) is compiled once in spwbc_reference_controllers (reference_estimator.hpp).
+spwbc_add_gtest(test_estimation SOURCES test_estimation.cpp LABELS unit LIBS spwbc_reference_controllers
+                BINARY spwbc_tests_estimation)
 spwbc_add_gtest(test_estimation_nomalloc SOURCES test_estimation_nomalloc.cpp LABELS nomalloc BINARY spwbc_tests_estimation)
 target_include_directories(spwbc_tests_estimation PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 

@@ -5,6 +5,8 @@
 // s_i = Rᵀ (d_i − p) + noise. Independent of the filter: nothing here uses its models.
 #include <spwbc/estimation/bloesch_ekf.hpp>
 
+#include "reference_estimator.hpp"  // BloeschEkf<2>: compiled once in spwbc_reference_controllers
+
 #include <cmath>
 #include <random>
 

@@ -173,85 +173,16 @@ class BloeschEkf {
   /// covariance from the settings' initial deviations. Every foot is re-anchored at its first
   /// contact. Returns InvalidInput (and stays uninitialised) on non-finite input.
   EstimatorStatus initialize(const Vector3& p, const Matrix3& R, const Vector3& v = Vector3::Zero(),
-                             const Vector3& acc_bias = Vector3::Zero(), const Vector3& gyro_bias = Vector3::Zero()) {
-    State x;
-    x.p = p;
-    x.v = v;
-    x.R = R;
-    x.ba = acc_bias;
-    x.bg = gyro_bias;
-    for (Vector3& di : x.d) di = p;
-    if (!x.allFinite()) return EstimatorStatus::InvalidInput;
-    x_ = x;
-    good_ = x;
-    resetCovariance();
-    initialized_ = true;
-    pending_dt_ = 0;
-    omega_ = Vector3::Zero();
-    for (int i = 0; i < NF; ++i) foot_[std::size_t(i)] = FootInfo{};
-    return EstimatorStatus::Ok;
-  }
+                             const Vector3& acc_bias = Vector3::Zero(), const Vector3& gyro_bias = Vector3::Zero());
 
   /// IMU prediction over dt (the reading's gyro and specific force, base frame). Non-finite IMU
   /// data or dt: InvalidInput, state kept; a finite dt of a skipped tick is added to the next
   /// prediction (up to max_dt), so a dropout does not lose time.
-  EstimatorStatus predict(const hardware::ImuReading& imu, Scalar dt) {
-    if (!initialized_) return EstimatorStatus::NotInitialized;
-    const bool dt_ok = std::isfinite(dt) && dt > 0;
-    if (!imu.acc.allFinite() || !imu.gyro.allFinite() || !dt_ok) {
-      if (dt_ok) pending_dt_ = std::min(pending_dt_ + dt, settings_.max_dt);
-      return EstimatorStatus::InvalidInput;
-    }
-    const Scalar h = std::min(dt + pending_dt_, settings_.max_dt);
-    pending_dt_ = 0;
-    const Cov F = predictionJacobian(imu.acc, imu.gyro, h);
-    x_ = predictState(x_, imu.acc, imu.gyro, h, settings_.gravity);
-    omega_ = imu.gyro - x_.bg;
-    P_ = F * P_ * F.transpose();
-    addProcessNoise(h);
-    return checkDivergence();
-  }
+  EstimatorStatus predict(const hardware::ImuReading& imu, Scalar dt);
 
   /// Fuses the kinematic measurement s (base-to-sole-centre vector, base frame) of foot i with
   /// covariance Rs. contact = false: NoContact (the foot is re-anchored at its next contact).
-  EstimatorStatus update(int i, bool contact, const Vector3& s, const Matrix3& Rs) {
-    if (!initialized_) return EstimatorStatus::NotInitialized;
-    if (i < 0 || i >= NF || !s.allFinite() || !Rs.allFinite()) return EstimatorStatus::InvalidInput;
-    FootInfo& fi = foot_[std::size_t(i)];
-    if (!contact) {
-      fi.anchored = false;
-      fi.rejections = 0;
-      return fi.status = EstimatorStatus::NoContact;
-    }
-    if (!fi.anchored || fi.rejections >= settings_.max_rejections) {
-      anchor(i, s, Rs);
-      return fi.status = EstimatorStatus::Anchored;
-    }
-    // Innovation y = s − ŝ and its covariance S = H P Hᵀ + R_s.
-    const Mat<3, N> H = measurementJacobian(i);
-    const Mat<N, 3> PHt = P_ * H.transpose();
-    Matrix3 S = H * PHt + Rs;
-    S = 0.5 * (S + S.transpose()).eval();
-    const Vector3 y = s - measureFoot(x_, i);
-    const Eigen::LLT<Matrix3> llt(S);
-    if (llt.info() != Eigen::Success) return fi.status = EstimatorStatus::InvalidInput;
-    const Vector3 Siy = llt.solve(y);
-    fi.innovation = y;
-    fi.mahalanobis2 = y.dot(Siy);
-    if (!(fi.mahalanobis2 <= settings_.mahalanobis_gate)) {  // slip (or a bad reading): not fused
-      ++fi.rejections;
-      P_.template block<3, 3>(Layout::d(i), Layout::d(i)).diagonal().array() += settings_.slip_inflation;
-      return fi.status = EstimatorStatus::RejectedOutlier;
-    }
-    fi.rejections = 0;
-    // K = P Hᵀ S⁻¹, δx = K y, P ← P − K H P (symmetrised).
-    const Mat<N, 3> K = llt.solve(PHt.transpose()).transpose();
-    x_ = retract(x_, Vec<N>(K * y));
-    P_.noalias() -= K * PHt.transpose();
-    P_ = 0.5 * (P_ + P_.transpose()).eval();
-    const EstimatorStatus st = checkDivergence();
-    return fi.status = st;
-  }
+  EstimatorStatus update(int i, bool contact, const Vector3& s, const Matrix3& Rs);
 
   /// As above with R_s = J Σ_enc Jᵀ + R_0 (J = ∂s/∂q_enc, σ_enc per encoder).
   template <int NJ>
@@ -263,32 +194,10 @@ class BloeschEkf {
   /// F = ∂(δx⁺)/∂(δx) of predictState at the current state (the exact first-order Jacobian):
   ///   F_pv = I dt, F_pθ = −½ dt² [R̂u]×, F_pba = −½ dt² R̂, F_vθ = −dt [R̂u]×, F_vba = −dt R̂,
   ///   F_θbg = −dt R̂⁺ Jr(w dt)   (u = f̃ − b̂_a, w = ω̃ − b̂_g, R̂⁺ = R̂ Exp(w dt)).
-  Cov predictionJacobian(const Vector3& acc, const Vector3& gyro, Scalar dt) const {
-    using L = Layout;
-    const Vector3 Ru = x_.R * (acc - x_.ba);
-    const Vector3 phi = (gyro - x_.bg) * dt;
-    const Matrix3 Rn = x_.R * exp3(phi);
-    const Matrix3 S = skew(Ru);
-    Cov F = Cov::Identity();
-    F.template block<3, 3>(L::P, L::V).diagonal().setConstant(dt);
-    F.template block<3, 3>(L::P, L::TH) = -0.5 * dt * dt * S;
-    F.template block<3, 3>(L::P, L::BA) = -0.5 * dt * dt * x_.R;
-    F.template block<3, 3>(L::V, L::TH) = -dt * S;
-    F.template block<3, 3>(L::V, L::BA) = -dt * x_.R;
-    F.template block<3, 3>(L::TH, L::BG) = -dt * Rn * rightJacobian3(phi);
-    return F;
-  }
+  Cov predictionJacobian(const Vector3& acc, const Vector3& gyro, Scalar dt) const;
 
   /// H = ∂s_i/∂δx at the current state: −R̂ᵀ (p), R̂ᵀ [d̂_i − p̂]× (θ), R̂ᵀ (d_i).
-  Mat<3, N> measurementJacobian(int i) const {
-    using L = Layout;
-    Mat<3, N> H = Mat<3, N>::Zero();
-    const Matrix3 Rt = x_.R.transpose();
-    H.template block<3, 3>(0, L::P) = -Rt;
-    H.template block<3, 3>(0, L::TH) = Rt * skew(x_.d[std::size_t(i)] - x_.p);
-    H.template block<3, 3>(0, L::d(i)) = Rt;
-    return H;
-  }
+  Mat<3, N> measurementJacobian(int i) const;
 
   // --- Results --------------------------------------------------------------------------------
   bool initialized() const { return initialized_; }
@@ -324,75 +233,19 @@ class BloeschEkf {
     Scalar mahalanobis2 = 0;
   };
 
-  void resetCovariance() {
-    using L = Layout;
-    const EkfSettings& s = settings_;
-    P_.setZero();
-    auto diag = [&](int k, const Vector3& sd) { P_.template block<3, 3>(k, k).diagonal() = sd.cwiseAbs2(); };
-    diag(L::P, Vector3::Constant(s.init_position));
-    diag(L::V, Vector3::Constant(s.init_velocity));
-    diag(L::TH, Vector3(s.init_orientation, s.init_orientation, s.init_yaw));
-    for (int i = 0; i < NF; ++i) diag(L::d(i), Vector3::Constant(s.init_position));
-    diag(L::BA, Vector3::Constant(s.init_acc_bias));
-    diag(L::BG, Vector3::Constant(s.init_gyro_bias));
-  }
+  void resetCovariance();
 
   /// Q over dt: Q_pp = σ_a² dt³/3, Q_pv = σ_a² dt²/2, Q_vv = σ_a² dt, Q_θθ = σ_g² dt,
   /// Q_dd = R̂ diag(σ_d²) R̂ᵀ dt (feet in contact), Q_b = σ_b² dt.
-  void addProcessNoise(Scalar dt) {
-    using L = Layout;
-    const EkfSettings& s = settings_;
-    const Scalar qa = s.acc_noise * s.acc_noise;
-    P_.template block<3, 3>(L::P, L::P).diagonal().array() += qa * dt * dt * dt / 3;
-    P_.template block<3, 3>(L::P, L::V).diagonal().array() += qa * dt * dt / 2;
-    P_.template block<3, 3>(L::V, L::P).diagonal().array() += qa * dt * dt / 2;
-    P_.template block<3, 3>(L::V, L::V).diagonal().array() += qa * dt;
-    P_.template block<3, 3>(L::TH, L::TH).diagonal().array() += s.gyro_noise * s.gyro_noise * dt;
-    const Matrix3 Qd = x_.R * s.foot_noise.cwiseAbs2().asDiagonal() * x_.R.transpose() * dt;
-    for (int i = 0; i < NF; ++i)
-      if (foot_[std::size_t(i)].anchored) P_.template block<3, 3>(L::d(i), L::d(i)) += Qd;
-    P_.template block<3, 3>(L::BA, L::BA).diagonal().array() += s.acc_bias_walk * s.acc_bias_walk * dt;
-    P_.template block<3, 3>(L::BG, L::BG).diagonal().array() += s.gyro_bias_walk * s.gyro_bias_walk * dt;
-  }
+  void addProcessNoise(Scalar dt);
 
   /// Touchdown: d_i = p + R s (state augmentation). δd_i = δp − [R̂s]× δθ + R̂ δs, so the foot's
   /// rows become T P with T = [I, 0, −[R̂s]×, 0…] and its block T P Tᵀ + R̂ R_s R̂ᵀ.
-  void anchor(int i, const Vector3& s, const Matrix3& Rs) {
-    using L = Layout;
-    const int k = L::d(i);
-    const Vector3 Rsv = x_.R * s;
-    x_.d[std::size_t(i)] = x_.p + Rsv;
-    P_.template middleRows<3>(k).setZero();
-    P_.template middleCols<3>(k).setZero();
-    Mat<3, N> TP = P_.template middleRows<3>(L::P);
-    TP.noalias() -= skew(Rsv) * P_.template middleRows<3>(L::TH);
-    const Matrix3 Tblock = TP.template middleCols<3>(L::P) - TP.template middleCols<3>(L::TH) * skew(Rsv).transpose();
-    P_.template middleRows<3>(k) = TP;
-    P_.template middleCols<3>(k) = TP.transpose();
-    P_.template block<3, 3>(k, k) = Tblock + x_.R * Rs * x_.R.transpose();
-    FootInfo& fi = foot_[std::size_t(i)];
-    fi.anchored = true;
-    fi.rejections = 0;
-    fi.innovation.setZero();
-    fi.mahalanobis2 = 0;
-  }
+  void anchor(int i, const Vector3& s, const Matrix3& Rs);
 
   /// Non-finite or exploding state / covariance: back to the last good state, the initial
   /// covariance, every foot re-anchored at its next contact.
-  EstimatorStatus checkDivergence() {
-    const auto d = P_.diagonal();
-    const bool ok = x_.allFinite() && P_.allFinite() && (d.array() >= 0).all() &&
-                    d.maxCoeff() <= settings_.max_variance && x_.v.norm() <= settings_.max_speed;
-    if (ok) {
-      good_ = x_;
-      return EstimatorStatus::Ok;
-    }
-    x_ = good_;
-    resetCovariance();
-    omega_.setZero();
-    for (FootInfo& fi : foot_) fi.anchored = false;
-    return EstimatorStatus::Diverged;
-  }
+  EstimatorStatus checkDivergence();
 
   EkfSettings settings_;
   State x_{}, good_{};
@@ -402,5 +255,183 @@ class BloeschEkf {
   bool initialized_ = false;
   std::array<FootInfo, std::size_t(NF)> foot_{};
 };
+
+// Out-of-class definitions: not implicitly inline, so an `extern template class BloeschEkf<NF>;`
+// keeps every translation unit but one from compiling the filter's fixed-size products.
+
+template <int NF>
+EstimatorStatus BloeschEkf<NF>::initialize(const Vector3& p, const Matrix3& R, const Vector3& v, const Vector3& acc_bias,
+                                           const Vector3& gyro_bias) {
+  State x;
+  x.p = p;
+  x.v = v;
+  x.R = R;
+  x.ba = acc_bias;
+  x.bg = gyro_bias;
+  for (Vector3& di : x.d) di = p;
+  if (!x.allFinite()) return EstimatorStatus::InvalidInput;
+  x_ = x;
+  good_ = x;
+  resetCovariance();
+  initialized_ = true;
+  pending_dt_ = 0;
+  omega_ = Vector3::Zero();
+  for (int i = 0; i < NF; ++i) foot_[std::size_t(i)] = FootInfo{};
+  return EstimatorStatus::Ok;
+}
+
+template <int NF>
+EstimatorStatus BloeschEkf<NF>::predict(const hardware::ImuReading& imu, Scalar dt) {
+  if (!initialized_) return EstimatorStatus::NotInitialized;
+  const bool dt_ok = std::isfinite(dt) && dt > 0;
+  if (!imu.acc.allFinite() || !imu.gyro.allFinite() || !dt_ok) {
+    if (dt_ok) pending_dt_ = std::min(pending_dt_ + dt, settings_.max_dt);
+    return EstimatorStatus::InvalidInput;
+  }
+  const Scalar h = std::min(dt + pending_dt_, settings_.max_dt);
+  pending_dt_ = 0;
+  const Cov F = predictionJacobian(imu.acc, imu.gyro, h);
+  x_ = predictState(x_, imu.acc, imu.gyro, h, settings_.gravity);
+  omega_ = imu.gyro - x_.bg;
+  P_ = F * P_ * F.transpose();
+  addProcessNoise(h);
+  return checkDivergence();
+}
+
+template <int NF>
+EstimatorStatus BloeschEkf<NF>::update(int i, bool contact, const Vector3& s, const Matrix3& Rs) {
+  if (!initialized_) return EstimatorStatus::NotInitialized;
+  if (i < 0 || i >= NF || !s.allFinite() || !Rs.allFinite()) return EstimatorStatus::InvalidInput;
+  FootInfo& fi = foot_[std::size_t(i)];
+  if (!contact) {
+    fi.anchored = false;
+    fi.rejections = 0;
+    return fi.status = EstimatorStatus::NoContact;
+  }
+  if (!fi.anchored || fi.rejections >= settings_.max_rejections) {
+    anchor(i, s, Rs);
+    return fi.status = EstimatorStatus::Anchored;
+  }
+  // Innovation y = s − ŝ and its covariance S = H P Hᵀ + R_s.
+  const Mat<3, N> H = measurementJacobian(i);
+  const Mat<N, 3> PHt = P_ * H.transpose();
+  Matrix3 S = H * PHt + Rs;
+  S = 0.5 * (S + S.transpose()).eval();
+  const Vector3 y = s - measureFoot(x_, i);
+  const Eigen::LLT<Matrix3> llt(S);
+  if (llt.info() != Eigen::Success) return fi.status = EstimatorStatus::InvalidInput;
+  const Vector3 Siy = llt.solve(y);
+  fi.innovation = y;
+  fi.mahalanobis2 = y.dot(Siy);
+  if (!(fi.mahalanobis2 <= settings_.mahalanobis_gate)) {  // slip (or a bad reading): not fused
+    ++fi.rejections;
+    P_.template block<3, 3>(Layout::d(i), Layout::d(i)).diagonal().array() += settings_.slip_inflation;
+    return fi.status = EstimatorStatus::RejectedOutlier;
+  }
+  fi.rejections = 0;
+  // K = P Hᵀ S⁻¹, δx = K y, P ← P − K H P (symmetrised).
+  const Mat<N, 3> K = llt.solve(PHt.transpose()).transpose();
+  x_ = retract(x_, Vec<N>(K * y));
+  P_.noalias() -= K * PHt.transpose();
+  P_ = 0.5 * (P_ + P_.transpose()).eval();
+  const EstimatorStatus st = checkDivergence();
+  return fi.status = st;
+}
+
+template <int NF>
+typename BloeschEkf<NF>::Cov BloeschEkf<NF>::predictionJacobian(const Vector3& acc, const Vector3& gyro, Scalar dt) const {
+  using L = Layout;
+  const Vector3 Ru = x_.R * (acc - x_.ba);
+  const Vector3 phi = (gyro - x_.bg) * dt;
+  const Matrix3 Rn = x_.R * exp3(phi);
+  const Matrix3 S = skew(Ru);
+  Cov F = Cov::Identity();
+  F.template block<3, 3>(L::P, L::V).diagonal().setConstant(dt);
+  F.template block<3, 3>(L::P, L::TH) = -0.5 * dt * dt * S;
+  F.template block<3, 3>(L::P, L::BA) = -0.5 * dt * dt * x_.R;
+  F.template block<3, 3>(L::V, L::TH) = -dt * S;
+  F.template block<3, 3>(L::V, L::BA) = -dt * x_.R;
+  F.template block<3, 3>(L::TH, L::BG) = -dt * Rn * rightJacobian3(phi);
+  return F;
+}
+
+template <int NF>
+Mat<3, BloeschEkf<NF>::N> BloeschEkf<NF>::measurementJacobian(int i) const {
+  using L = Layout;
+  Mat<3, N> H = Mat<3, N>::Zero();
+  const Matrix3 Rt = x_.R.transpose();
+  H.template block<3, 3>(0, L::P) = -Rt;
+  H.template block<3, 3>(0, L::TH) = Rt * skew(x_.d[std::size_t(i)] - x_.p);
+  H.template block<3, 3>(0, L::d(i)) = Rt;
+  return H;
+}
+
+template <int NF>
+void BloeschEkf<NF>::resetCovariance() {
+  using L = Layout;
+  const EkfSettings& s = settings_;
+  P_.setZero();
+  auto diag = [&](int k, const Vector3& sd) { P_.template block<3, 3>(k, k).diagonal() = sd.cwiseAbs2(); };
+  diag(L::P, Vector3::Constant(s.init_position));
+  diag(L::V, Vector3::Constant(s.init_velocity));
+  diag(L::TH, Vector3(s.init_orientation, s.init_orientation, s.init_yaw));
+  for (int i = 0; i < NF; ++i) diag(L::d(i), Vector3::Constant(s.init_position));
+  diag(L::BA, Vector3::Constant(s.init_acc_bias));
+  diag(L::BG, Vector3::Constant(s.init_gyro_bias));
+}
+
+template <int NF>
+void BloeschEkf<NF>::addProcessNoise(Scalar dt) {
+  using L = Layout;
+  const EkfSettings& s = settings_;
+  const Scalar qa = s.acc_noise * s.acc_noise;
+  P_.template block<3, 3>(L::P, L::P).diagonal().array() += qa * dt * dt * dt / 3;
+  P_.template block<3, 3>(L::P, L::V).diagonal().array() += qa * dt * dt / 2;
+  P_.template block<3, 3>(L::V, L::P).diagonal().array() += qa * dt * dt / 2;
+  P_.template block<3, 3>(L::V, L::V).diagonal().array() += qa * dt;
+  P_.template block<3, 3>(L::TH, L::TH).diagonal().array() += s.gyro_noise * s.gyro_noise * dt;
+  const Matrix3 Qd = x_.R * s.foot_noise.cwiseAbs2().asDiagonal() * x_.R.transpose() * dt;
+  for (int i = 0; i < NF; ++i)
+    if (foot_[std::size_t(i)].anchored) P_.template block<3, 3>(L::d(i), L::d(i)) += Qd;
+  P_.template block<3, 3>(L::BA, L::BA).diagonal().array() += s.acc_bias_walk * s.acc_bias_walk * dt;
+  P_.template block<3, 3>(L::BG, L::BG).diagonal().array() += s.gyro_bias_walk * s.gyro_bias_walk * dt;
+}
+
+template <int NF>
+void BloeschEkf<NF>::anchor(int i, const Vector3& s, const Matrix3& Rs) {
+  using L = Layout;
+  const int k = L::d(i);
+  const Vector3 Rsv = x_.R * s;
+  x_.d[std::size_t(i)] = x_.p + Rsv;
+  P_.template middleRows<3>(k).setZero();
+  P_.template middleCols<3>(k).setZero();
+  Mat<3, N> TP = P_.template middleRows<3>(L::P);
+  TP.noalias() -= skew(Rsv) * P_.template middleRows<3>(L::TH);
+  const Matrix3 Tblock = TP.template middleCols<3>(L::P) - TP.template middleCols<3>(L::TH) * skew(Rsv).transpose();
+  P_.template middleRows<3>(k) = TP;
+  P_.template middleCols<3>(k) = TP.transpose();
+  P_.template block<3, 3>(k, k) = Tblock + x_.R * Rs * x_.R.transpose();
+  FootInfo& fi = foot_[std::size_t(i)];
+  fi.anchored = true;
+  fi.rejections = 0;
+  fi.innovation.setZero();
+  fi.mahalanobis2 = 0;
+}
+
+template <int NF>
+EstimatorStatus BloeschEkf<NF>::checkDivergence() {
+  const auto d = P_.diagonal();
+  const bool ok = x_.allFinite() && P_.allFinite() && (d.array() >= 0).all() &&
+                  d.maxCoeff() <= settings_.max_variance && x_.v.norm() <= settings_.max_speed;
+  if (ok) {
+    good_ = x_;
+    return EstimatorStatus::Ok;
+  }
+  x_ = good_;
+  resetCovariance();
+  omega_.setZero();
+  for (FootInfo& fi : foot_) fi.anchored = false;
+  return EstimatorStatus::Diverged;
+}
 
 }  // namespace spwbc::estimation

@@ -5,14 +5,23 @@
 //   qp      the HQP solve alone of tick k+1, warm-started from tick k's solve (what a controller
 //           pays on consecutive ticks: tick k solved and tick k+1's rows filled untimed)
 //   jdt     the Jacobian-derivative term of eq. 6, γ = -J̇_l v (FD only: RD drops eq. 6)
+//   worst   only with --worst_ticks=N (not a Google Benchmark flag): N ticks, each timed alone, on
+//           random closed states near the stance (actuated joints ±0.15 rad, joint speeds
+//           ±0.5 rad/s, base ±0.2 m/s, loops closed by the forward solvers) and N on the sway
+//           sequence; counters p50, p99, p999, max [µs] per set and the ticks not Ok
 // Then prints Table V per robot (sizes from the problem types, JDT, QP time, RD speed-up) beside
 // the paper's figures and writes bench_rd_vs_fd.md / .json in the working directory.
 // Run: ./bench_rd_vs_fd --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+//      ./bench_rd_vs_fd --worst_ticks=100000 --benchmark_filter=worst
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
+#include <random>
 #include <memory>
 #include <string>
 #include <vector>
@@ -44,6 +53,23 @@ struct Bench {
   std::unique_ptr<Ctrl<wbc::Formulation::RD>> rd;
   std::unique_ptr<Ctrl<wbc::Formulation::FD>> fd;
   std::unique_ptr<Ctrl<wbc::Formulation::DMC>> dmc;
+  Vec<NQ> q_stance;
+
+  /// A random closed state near the stance (the worst-case case; see the file comment).
+  void randomState(std::mt19937& rng, Vec<NQ>& qk, Vec<NV>& vk) {
+    std::uniform_real_distribution<Scalar> u(-1, 1);
+    do {
+      qk = q_stance;
+      vk.setZero();
+      for (int k = 0; k < 6; ++k) vk[k] = 0.2 * u(rng);
+      for (int i = 0; i < Tree::NV_ACTUATED; ++i) {
+        const int iv = Tree::actuated_v[std::size_t(i)], b = Tree::bodyOfV(iv);
+        qk[Tree::idx_q[std::size_t(b)]] += 0.15 * u(rng);
+        vk[iv] = 0.5 * u(rng);
+      }
+    } while (!solveForwardPosition(model, data, loops, ld, qk).ok());
+    solveForwardVelocity(model, data, loops, ld, qk, vk);
+  }
 
   template <class Stance>
   Bench(Model<Tree> m, LoopModel<typename D::Loops> l, wbc::RobotParameters<D> p, Stance stance)
@@ -72,6 +98,7 @@ struct Bench {
       v.push_back(vk);
       ref.push_back(r);
     }
+    q_stance = q0;
     rd = std::make_unique<Ctrl<wbc::Formulation::RD>>(model, loops, params);
     fd = std::make_unique<Ctrl<wbc::Formulation::FD>>(model, loops, params);
     dmc = std::make_unique<Ctrl<wbc::Formulation::DMC>>(model, loops, params);
@@ -126,6 +153,57 @@ void jdtCase(benchmark::State& st, B& b) {
   }
 }
 
+long g_worst_ticks = 0;  // --worst_ticks=N
+
+template <class C, class B>
+void worstCase(benchmark::State& st, C& c, B& b, int mode) {
+  using Clock = std::chrono::steady_clock;
+  const std::size_t n = std::size_t(g_worst_ticks);
+  std::vector<double> random_us, sway_us;
+  random_us.reserve(n);
+  sway_us.reserve(n);
+  std::mt19937 rng(20261216);
+  typename C::Output out;
+  long not_ok = 0;
+  Vec<C::NQ> q;
+  Vec<C::NV> v;
+  for (auto _ : st) {
+    double total = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      b.randomState(rng, q, v);
+      auto r = b.ref[k % kStates];
+      r.mode = mode;
+      const auto t0 = Clock::now();
+      not_ok += c.tick(q, v, r, out) != wbc::WbcStatus::Ok;
+      const double us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+      random_us.push_back(us);
+      total += us;
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+      auto r = b.ref[k % kStates];
+      r.mode = mode;
+      const auto t0 = Clock::now();
+      not_ok += c.tick(b.q[k % kStates], b.v[k % kStates], r, out) != wbc::WbcStatus::Ok;
+      const double us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+      sway_us.push_back(us);
+      total += us;
+    }
+    st.SetIterationTime(total * 1e-6 / double(2 * n));  // the mean tick
+  }
+  auto pct = [](std::vector<double>& x, double p) {
+    std::sort(x.begin(), x.end());
+    return x.empty() ? 0.0 : x[std::min(x.size() - 1, std::size_t(p * double(x.size() - 1) + 0.5))];
+  };
+  st.counters["rnd_p50"] = pct(random_us, 0.5);
+  st.counters["rnd_p99"] = pct(random_us, 0.99);
+  st.counters["rnd_p999"] = pct(random_us, 0.999);
+  st.counters["rnd_max"] = pct(random_us, 1.0);
+  st.counters["sway_p50"] = pct(sway_us, 0.5);
+  st.counters["sway_p999"] = pct(sway_us, 0.999);
+  st.counters["sway_max"] = pct(sway_us, 1.0);
+  st.counters["not_ok"] = double(not_ok);
+}
+
 // Collects the median of every case for the Table V printout.
 class TableReporter : public benchmark::ConsoleReporter {
  public:
@@ -162,6 +240,17 @@ void registerRobot(const std::string& robot, B& (*get)()) {
         qpCase<decltype(M)::value, std::remove_reference_t<decltype(*ctrl(b))>, Out, Refs>(st, *ctrl(b), b.q, b.v, b.ref);
       })->Unit(benchmark::kMicrosecond);
     };
+    if (g_worst_ticks > 0) {
+      auto worst = [&](const std::string& f, auto ctrl) {
+        benchmark::RegisterBenchmark((robot + "/" + f + "/" + mn + "/worst").c_str(), [ctrl, M, get](benchmark::State& st) {
+          auto& b = get();
+          worstCase(st, *ctrl(b), b, M);
+        })->UseManualTime()->Iterations(1)->Unit(benchmark::kMicrosecond);
+      };
+      worst("RD", +[](B& b) -> RdC* { return b.rd.get(); });
+      worst("FD", +[](B& b) -> FdC* { return b.fd.get(); });
+      worst("DMC", +[](B& b) -> DmcC* { return b.dmc.get(); });
+    }
     reg("RD", +[](B& b) -> RdC* { return b.rd.get(); });
     reg("FD", +[](B& b) -> FdC* { return b.fd.get(); });
     reg("DMC", +[](B& b) -> DmcC* { return b.dmc.get(); });
@@ -220,6 +309,13 @@ HumanoidBench& humanoid() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i)  // --worst_ticks=N: ours, removed before Google Benchmark parses
+    if (std::string(argv[i]).rfind("--worst_ticks=", 0) == 0) {
+      g_worst_ticks = std::atol(argv[i] + 14);
+      for (int j = i; j + 1 < argc; ++j) argv[j] = argv[j + 1];
+      --argc;
+      --i;
+    }
   benchmark::Initialize(&argc, argv);
   registerRobot<BipedBench>("biped", biped);
   registerRobot<HumanoidBench>("humanoid", humanoid);

@@ -119,19 +119,31 @@ void runExtreme(Ctrl& c, const Model<typename Ctrl::Tree>& model, const Q& q0, c
   }
 }
 
-TEST(BadInput, BipedTable) {
-  static WbcFixture f;
+/// The biped at its bent-knee stance with standing references and its three controllers (static
+/// storage: a controller is hundreds of kB).
+struct Biped {
+  WbcFixture f;
   Vec<39> q;
-  ASSERT_TRUE(robots::bipedCrouchedConfiguration(f.model, f.loops, q));
   const Vec<34> v = Vec<34>::Zero();
-  const auto ref = f.standing(q);
+  robots::BipedReferences ref;
+  bool ok = robots::bipedCrouchedConfiguration(f.model, f.loops, q);
+  robots::BipedRdWbc rd{f.model, f.loops, f.params};
+  robots::BipedFdWbc fd{f.model, f.loops, f.params};
+  robots::BipedDmc dmc{f.model, f.loops, f.params};
+  Biped() { ref = f.standing(q); }
+};
+Biped& biped() {
+  static Biped b;
+  return b;
+}
+
+TEST(BadInput, BipedTable) {
+  Biped& b = biped();
+  ASSERT_TRUE(b.ok);
   const int passive_q = robots::BipedTree::idx_q[std::size_t(robots::BipedBodies::ankle_pitch[0])];
-  static robots::BipedRdWbc rd(f.model, f.loops, f.params);
-  static robots::BipedFdWbc fd(f.model, f.loops, f.params);
-  static robots::BipedDmc dmc(f.model, f.loops, f.params);
-  runTable("biped RD", rd, f.model, q, v, ref, passive_q);
-  runTable("biped FD", fd, f.model, q, v, ref, passive_q);
-  runTable("biped DMC", dmc, f.model, q, v, ref, passive_q);
+  runTable("biped RD", b.rd, b.f.model, b.q, b.v, b.ref, passive_q);
+  runTable("biped FD", b.fd, b.f.model, b.q, b.v, b.ref, passive_q);
+  runTable("biped DMC", b.dmc, b.f.model, b.q, b.v, b.ref, passive_q);
 }
 
 TEST(BadInput, HumanoidTable) {
@@ -149,18 +161,12 @@ TEST(BadInput, HumanoidTable) {
 }
 
 TEST(BadInput, ExtremeButFiniteInputsLeaveClamped) {
-  static WbcFixture f;
-  Vec<39> q;
-  ASSERT_TRUE(robots::bipedCrouchedConfiguration(f.model, f.loops, q));
-  const Vec<34> v = Vec<34>::Zero();
-  const auto ref = f.standing(q);
-  static robots::BipedRdWbc rd(f.model, f.loops, f.params);
-  static robots::BipedFdWbc fd(f.model, f.loops, f.params);
-  static robots::BipedDmc dmc(f.model, f.loops, f.params);
+  Biped& b = biped();
+  ASSERT_TRUE(b.ok);
   bool exceeded[3] = {false, false, false};
-  runExtreme(rd, f.model, q, v, ref, exceeded[0]);
-  runExtreme(fd, f.model, q, v, ref, exceeded[1]);
-  runExtreme(dmc, f.model, q, v, ref, exceeded[2]);
+  runExtreme(b.rd, b.f.model, b.q, b.v, b.ref, exceeded[0]);
+  runExtreme(b.fd, b.f.model, b.q, b.v, b.ref, exceeded[1]);
+  runExtreme(b.dmc, b.f.model, b.q, b.v, b.ref, exceeded[2]);
   // the clamp is exercised: at these speeds DMC's mapped torques exceed the motor limits
   EXPECT_TRUE(exceeded[2]);
 }

@@ -8,7 +8,8 @@
 //   worst   only with --worst_ticks=N (not a Google Benchmark flag): N ticks, each timed alone, on
 //           random closed states near the stance (actuated joints ±0.15 rad, joint speeds
 //           ±0.5 rad/s, base ±0.2 m/s, loops closed by the forward solvers) and N on the sway
-//           sequence; counters p50, p99, p999, max [µs] per set and the ticks not Ok
+//           sequence; counters p50, p99, p999, max [µs] per set, the ticks not Ok and the most
+//           HQP active-set changes in one tick (what bounds its work)
 // Then prints Table V per robot (sizes from the problem types, JDT, QP time, RD speed-up) beside
 // the paper's figures and writes bench_rd_vs_fd.md / .json in the working directory.
 // Run: ./bench_rd_vs_fd --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
@@ -165,6 +166,7 @@ void worstCase(benchmark::State& st, C& c, B& b, int mode) {
   std::mt19937 rng(20261216);
   typename C::Output out;
   long not_ok = 0;
+  int max_iterations = 0;  // HQP active-set changes of the tick with the most
   Vec<C::NQ> q;
   Vec<C::NV> v;
   for (auto _ : st) {
@@ -176,6 +178,7 @@ void worstCase(benchmark::State& st, C& c, B& b, int mode) {
       const auto t0 = Clock::now();
       not_ok += c.tick(q, v, r, out) != wbc::WbcStatus::Ok;
       const double us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+      max_iterations = std::max(max_iterations, out.qp_iterations);
       random_us.push_back(us);
       total += us;
     }
@@ -185,6 +188,7 @@ void worstCase(benchmark::State& st, C& c, B& b, int mode) {
       const auto t0 = Clock::now();
       not_ok += c.tick(b.q[k % kStates], b.v[k % kStates], r, out) != wbc::WbcStatus::Ok;
       const double us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+      max_iterations = std::max(max_iterations, out.qp_iterations);
       sway_us.push_back(us);
       total += us;
     }
@@ -202,6 +206,7 @@ void worstCase(benchmark::State& st, C& c, B& b, int mode) {
   st.counters["sway_p999"] = pct(sway_us, 0.999);
   st.counters["sway_max"] = pct(sway_us, 1.0);
   st.counters["not_ok"] = double(not_ok);
+  st.counters["max_iters"] = double(max_iterations);
 }
 
 // Collects the median of every case for the Table V printout.

@@ -1,6 +1,6 @@
 #pragma once
 /// @file robot_interface.hpp
-/// The read/write cycle of a robot (issue 6, Fig. 5): what a backend (MuJoCo, a real robot's bus)
+/// The read/write cycle of a robot (Fig. 5): what a backend (MuJoCo, a real robot's bus)
 /// delivers each control tick and what it accepts back. Plain fixed-size structs, no heap.
 ///
 ///   RobotReadingT<N>  time stamp, N actuated joint positions / velocities (motor side: for the

@@ -215,6 +215,7 @@ class Wbc {
   typename ProblemTuple<std::make_integer_sequence<int, NMODES>>::type problems_;
   Vec<NPA> tau_lo_, tau_hi_;
   Vec<NA> motor_hi_;
+  Scalar weight_ = 0;  ///< total mass × |g| (the bound of the wrench references)
   std::array<int, std::size_t(Tree::NB)> full_idx_q_{}, full_idx_v_{};
   detail::Fallback<NA> fallback_;
 
@@ -230,11 +231,12 @@ class Wbc {
   TaskContext tickContext(const Refs& ref) const;
 
   template <class Pb>
-  WbcStatus solveMode(Pb& pb, const TaskContext& c, const Vec<NQ>& q, Output& out);
+  WbcStatus solveMode(Pb& pb, const TaskContext& c, Output& out);
 
   /// DMC: full motor torques from the serial solution: serial actuated joints 1:1, the motors of
-  /// the loops by τ_motor = M⁻ᵀ τ_S with M at the current (closed) q.
-  bool mapToMotors(const Vec<NQ>& q, const Vec<NPA>& tau_s, Vec<NA>& tau_m);
+  /// the loops by τ_motor = M⁻ᵀ τ_S with M at the tick's (closed) q, from the full model's loop
+  /// Jacobian that computeKinematics left in full_loop_data_.
+  bool mapToMotors(const Vec<NPA>& tau_s, Vec<NA>& tau_m);
 };
 
 // Out-of-class definitions: not implicitly inline, so `extern template class Wbc<...>` in a
@@ -253,6 +255,7 @@ Wbc<D, F, Stack>::Wbc(const Model<Tree>& model, const LoopModel<Loops>& loops, c
   for (int i = 0; i < NPA; ++i) tau_hi_(i) = pmodel_->effortLimit(PTree::actuated_v[std::size_t(i)]);
   tau_lo_ = -tau_hi_;
   for (int i = 0; i < NA; ++i) motor_hi_(i) = model.effortLimit(Tree::actuated_v[std::size_t(i)]);
+  weight_ = model.totalMass() * model.gravity.norm();
   for (int i = 0; i < Tree::NB; ++i) {
     full_idx_q_[std::size_t(i)] = Tree::idx_q[std::size_t(i)];
     full_idx_v_[std::size_t(i)] = Tree::idx_v[std::size_t(i)];
@@ -307,7 +310,7 @@ WbcStatus Wbc<D, F, Stack>::tick(const Vec<NQ>& q, const Vec<NV>& v, const Refs&
   const TaskContext c = tickContext(ref);
   WbcStatus st = WbcStatus::InvalidMode;
   [&]<int... M>(std::integer_sequence<int, M...>) {
-    (void)((ref.mode == M ? (st = solveMode(std::get<M>(problems_), c, q, out), true) : false) || ...);
+    (void)((ref.mode == M ? (st = solveMode(std::get<M>(problems_), c, out), true) : false) || ...);
   }(std::make_integer_sequence<int, NMODES>{});
   return st;
 }
@@ -344,7 +347,7 @@ WbcStatus Wbc<D, F, Stack>::checkInputs(const Vec<NQ>& q, const Vec<NV>& v, cons
   };
   for (const auto& f : ref.frame) sane = sane && saneFrame(f);
   sane = sane && saneFrame(ref.com);
-  const Scalar wmax = settings.max_reference_wrench_factor * model_.totalMass() * model_.gravity.norm();
+  const Scalar wmax = settings.max_reference_wrench_factor * weight_;
   for (const auto& w : ref.wrench) sane = sane && w.cwiseAbs().maxCoeff() <= wmax;
   if (!sane) return WbcStatus::InvalidInput;
   if (ref.mode < 0 || ref.mode >= NMODES) return WbcStatus::InvalidMode;
@@ -405,7 +408,7 @@ TaskContext Wbc<D, F, Stack>::tickContext(const Refs& ref) const {
 }
 
 template <RobotDescription D, Formulation F, class Stack>
-bool Wbc<D, F, Stack>::mapToMotors(const Vec<NQ>& q, const Vec<NPA>& tau_s, Vec<NA>& tau_m) {
+bool Wbc<D, F, Stack>::mapToMotors(const Vec<NPA>& tau_s, Vec<NA>& tau_m) {
   if constexpr (kDmc) {
     using ST = SerialTree<Loops>;
     using Map = MechanismMap<Loops>;
@@ -429,7 +432,6 @@ bool Wbc<D, F, Stack>::mapToMotors(const Vec<NQ>& q, const Vec<NPA>& tau_s, Vec<
     }();
     Vec<Map::NAP> tm = Vec<Map::NAP>::Zero();
     if constexpr (Map::NS > 0) {
-      (void)q;  // full_loop_data_ holds J_l at q (computeKinematics)
       if (!map_.compute(loops_, full_loop_data_)) return false;
       Vec<Map::NS> ts;
       for (int s = 0; s < Map::NS; ++s) ts[s] = tau_s[serial_pos[std::size_t(Map::serial_v[std::size_t(s)])]];
@@ -443,7 +445,6 @@ bool Wbc<D, F, Stack>::mapToMotors(const Vec<NQ>& q, const Vec<NPA>& tau_s, Vec<
     }
     return true;
   } else {
-    (void)q;
     (void)tau_s;
     (void)tau_m;
     return true;
@@ -452,7 +453,7 @@ bool Wbc<D, F, Stack>::mapToMotors(const Vec<NQ>& q, const Vec<NPA>& tau_s, Vec<
 
 template <RobotDescription D, Formulation F, class Stack>
 template <class Pb>
-WbcStatus Wbc<D, F, Stack>::solveMode(Pb& pb, const TaskContext& c, const Vec<NQ>& q, Output& out) {
+WbcStatus Wbc<D, F, Stack>::solveMode(Pb& pb, const TaskContext& c, Output& out) {
   pb.solve(c, kin.H.data(), tasks_);
   out.qp_status = pb.status;
   out.qp_iterations = pb.hqp.totalIterations();
@@ -464,7 +465,7 @@ WbcStatus Wbc<D, F, Stack>::solveMode(Pb& pb, const TaskContext& c, const Vec<NQ
   }
   if constexpr (kDmc) {
     out.tau_serial = pb.tau;
-    if (!mapToMotors(q, pb.tau, out.tau_unclamped)) {
+    if (!mapToMotors(pb.tau, out.tau_unclamped)) {
       fallback_.apply(out, WbcStatus::MappingFailed, settings.fallback_hold_ticks);
       return out.status;
     }

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "alloc_counter.hpp"
+#include "spwbc/hardware/robot_interface.hpp"
 #include "humanoid_fixture.hpp"
 #include "wbc_fixture.hpp"
 
@@ -68,8 +69,7 @@ void runTable(const char* robot, Ctrl& c, const Model<typename Ctrl::Tree>& mode
               int passive_q) {
   using D = typename Ctrl::Description;
   typename Ctrl::Output out;
-  Vec<Ctrl::NA> lim;
-  for (int i = 0; i < Ctrl::NA; ++i) lim[i] = model.effortLimit[Ctrl::Tree::actuated_v[std::size_t(i)]];
+  const Vec<Ctrl::NA> lim = hardware::actuatedLimits(model).effort;  // the motor limits, Tree::actuated_v order
   for (const auto& row : table<D, Q, V, R>(passive_q)) {
     SCOPED_TRACE(std::string(robot) + ": " + row.name);
     Q q = q0;
@@ -113,8 +113,7 @@ void runExtreme(Ctrl& c, const Model<typename Ctrl::Tree>& model, const Q& q0, c
     const WbcStatus st = c.tick(q, v, r, out);
     EXPECT_TRUE(st == WbcStatus::Ok || st == WbcStatus::Degraded || st == WbcStatus::QpFailed) << wbc::to_string(st);
     EXPECT_TRUE(out.tau.allFinite());
-    for (int i = 0; i < out.tau.size(); ++i)
-      EXPECT_LE(std::abs(out.tau[i]), model.effortLimit[Ctrl::Tree::actuated_v[std::size_t(i)]]);
+    EXPECT_LE((out.tau.cwiseAbs() - hardware::actuatedLimits(model).effort).maxCoeff(), 0.0);
     exceeded = exceeded || out.limit_exceeded;
   }
 }

@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "spwbc/robots/biped_stance.hpp"
+#include "percentile.hpp"
 #include "sim_robots.hpp"  // the six controllers: extern templates, compiled in examples/reference_controllers
 #include "spwbc/wbc/hold_references.hpp"
 
@@ -169,42 +170,33 @@ void worstCase(benchmark::State& st, C& c, B& b, int mode) {
   int max_iterations = 0;  // HQP active-set changes of the tick with the most
   Vec<C::NQ> q;
   Vec<C::NV> v;
+  // one tick timed alone; its time into `us`
+  auto timedTick = [&](const Vec<C::NQ>& qk, const Vec<C::NV>& vk, std::size_t k, std::vector<double>& us) {
+    auto r = b.ref[k % kStates];
+    r.mode = mode;
+    const auto t0 = Clock::now();
+    not_ok += c.tick(qk, vk, r, out) != wbc::WbcStatus::Ok;
+    us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+    max_iterations = std::max(max_iterations, out.qp_iterations);
+    return us.back();
+  };
   for (auto _ : st) {
     double total = 0;
     for (std::size_t k = 0; k < n; ++k) {
       b.randomState(rng, q, v);
-      auto r = b.ref[k % kStates];
-      r.mode = mode;
-      const auto t0 = Clock::now();
-      not_ok += c.tick(q, v, r, out) != wbc::WbcStatus::Ok;
-      const double us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
-      max_iterations = std::max(max_iterations, out.qp_iterations);
-      random_us.push_back(us);
-      total += us;
+      total += timedTick(q, v, k, random_us);
     }
-    for (std::size_t k = 0; k < n; ++k) {
-      auto r = b.ref[k % kStates];
-      r.mode = mode;
-      const auto t0 = Clock::now();
-      not_ok += c.tick(b.q[k % kStates], b.v[k % kStates], r, out) != wbc::WbcStatus::Ok;
-      const double us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
-      max_iterations = std::max(max_iterations, out.qp_iterations);
-      sway_us.push_back(us);
-      total += us;
-    }
+    for (std::size_t k = 0; k < n; ++k) total += timedTick(b.q[k % kStates], b.v[k % kStates], k, sway_us);
     st.SetIterationTime(total * 1e-6 / double(2 * n));  // the mean tick
   }
-  auto pct = [](std::vector<double>& x, double p) {
-    std::sort(x.begin(), x.end());
-    return x.empty() ? 0.0 : x[std::min(x.size() - 1, std::size_t(p * double(x.size() - 1) + 0.5))];
-  };
-  st.counters["rnd_p50"] = pct(random_us, 0.5);
-  st.counters["rnd_p99"] = pct(random_us, 0.99);
-  st.counters["rnd_p999"] = pct(random_us, 0.999);
-  st.counters["rnd_max"] = pct(random_us, 1.0);
-  st.counters["sway_p50"] = pct(sway_us, 0.5);
-  st.counters["sway_p999"] = pct(sway_us, 0.999);
-  st.counters["sway_max"] = pct(sway_us, 1.0);
+  using examples::percentile;
+  st.counters["rnd_p50"] = percentile(random_us, 0.5);
+  st.counters["rnd_p99"] = percentile(random_us, 0.99);
+  st.counters["rnd_p999"] = percentile(random_us, 0.999);
+  st.counters["rnd_max"] = percentile(random_us, 1.0);
+  st.counters["sway_p50"] = percentile(sway_us, 0.5);
+  st.counters["sway_p999"] = percentile(sway_us, 0.999);
+  st.counters["sway_max"] = percentile(sway_us, 1.0);
   st.counters["not_ok"] = double(not_ok);
   st.counters["max_iters"] = double(max_iterations);
 }

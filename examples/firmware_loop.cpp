@@ -28,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "percentile.hpp"
 #include "reference_controllers.hpp"  // the biped's controllers: extern templates
 #include "spwbc/hardware/robot_interface.hpp"
 #include "spwbc/hardware/state_update.hpp"
@@ -127,11 +128,10 @@ bool parse(int argc, char** argv, Options& o) {
 long ns(const timespec& t) { return long(t.tv_sec) * 1000000000L + t.tv_nsec; }
 timespec ts(long n) { return timespec{time_t(n / 1000000000L), long(n % 1000000000L)}; }
 
-void printPercentiles(const char* what, std::vector<float>& x) {
-  if (x.empty()) return;
-  std::sort(x.begin(), x.end());
-  auto at = [&](double p) { return x[std::min(x.size() - 1, std::size_t(p * double(x.size() - 1) + 0.5))]; };
-  std::printf("| %s | %.1f | %.1f | %.1f | %.1f | %.1f |\n", what, at(0.5), at(0.99), at(0.999), at(0.99999), x.back());
+void printPercentiles(const char* what, const std::vector<float>& x) {
+  using examples::percentile;
+  std::printf("| %s | %.1f | %.1f | %.1f | %.1f | %.1f |\n", what, percentile(x, 0.5), percentile(x, 0.99),
+              percentile(x, 0.999), percentile(x, 0.99999), percentile(x, 1.0));
 }
 
 template <class Ctrl>

@@ -26,6 +26,8 @@
 #include <spwbc/wbc/hold_references.hpp>
 #include <spwbc/wbc/serial_model.hpp>
 
+#include "../percentile.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -196,12 +198,7 @@ struct EventResult {
   bool fell = false;
 };
 
-double percentile(std::vector<double> x, double p) {  // copy: start-up / summary only
-  if (x.empty()) return 0;
-  const std::size_t k = std::min(x.size() - 1, std::size_t(p * double(x.size() - 1) + 0.5));
-  std::nth_element(x.begin(), x.begin() + long(k), x.end());
-  return x[k];
-}
+using examples::percentile;
 
 bool parse(int argc, char** argv, Options& o) {
   for (int i = 1; i < argc; ++i) {

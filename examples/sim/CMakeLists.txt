@@ -30,5 +30,10 @@ if(SPWBC_BUILD_TESTS)
     set_tests_properties(biped_sim_quick_${_ctrl} PROPERTIES LABELS mujoco TIMEOUT 300)
     add_test(NAME humanoid_sim_quick_${_ctrl} COMMAND biped_sim --robot humanoid --quick --controller ${_ctrl})
     set_tests_properties(humanoid_sim_quick_${_ctrl} PROPERTIES LABELS mujoco TIMEOUT 300)
+    # The soak (docs/reliability.md): 15 simulated minutes of standing after the Fig. 7 pushes and
+    # the 20 drops, on the state estimator; exit code 0 = stayed up. Several minutes of CPU each, so
+    # a local check outside CI: ctest --test-dir build -C soak -L soak
+    add_test(NAME biped_sim_soak_${_ctrl} COMMAND biped_sim --duration 900 --controller ${_ctrl} CONFIGURATIONS soak)
+    set_tests_properties(biped_sim_soak_${_ctrl} PROPERTIES LABELS "mujoco;soak" TIMEOUT 3600)
   endforeach()
 endif()

@@ -24,6 +24,7 @@
 #include <spwbc/estimation/estimation.hpp>
 #include <spwbc/hardware/hardware.hpp>
 #include <spwbc/wbc/hold_references.hpp>
+#include <spwbc/wbc/support_frame.hpp>
 #include <spwbc/wbc/serial_model.hpp>
 
 #include "../percentile.hpp"
@@ -56,6 +57,7 @@ struct Options {
   bool disturbances = true;
   bool quick = false;
   bool ground_truth = false;  // run the controllers on the simulator's base state instead of the EKF's
+  bool world_reference = false;  // hold the pelvis reference fixed in the world instead of over the feet
   Scalar body_gains[4] = {60, 15, 150, 25};  // kp_lin, kd_lin, kp_ang, kd_ang of eq. 18
   Scalar floor_friction = 1.0;  // MuJoCo's sliding friction of the floor and soles (the controllers assume 0.6)
   Scalar drop_height = 0.3;  // [m] (Fig. 9's ball: 5 kg; 0.3 m → 12.1 N s, see docs/simulation.md)
@@ -217,6 +219,7 @@ bool parse(int argc, char** argv, Options& o) {
     else if (a == "--no-disturbances") o.disturbances = false;
     else if (a == "--quick") o.quick = true;
     else if (a == "--ground-truth") o.ground_truth = true;
+    else if (a == "--world-reference") o.world_reference = true;
     else if (a == "--drop-height") o.drop_height = std::atof(next("metres"));
     else if (a == "--floor-friction") o.floor_friction = std::atof(next("mu"));
     else if (a == "--body-gains") {
@@ -226,7 +229,7 @@ bool parse(int argc, char** argv, Options& o) {
     }
     else if (a == "-h" || a == "--help") {
       std::puts("biped_sim [--robot biped|humanoid] [--controller rd|fd|dmc] [--duration S] [--out DIR] [--no-disturbances] [--quick]\n"
-                "          [--ground-truth]\n"
+                "          [--ground-truth] [--world-reference]\n"
                 "          [--drop-height M] [--body-gains KP_LIN,KD_LIN,KP_ANG,KD_ANG] [--floor-friction MU]");
       std::exit(0);
     } else {
@@ -326,9 +329,18 @@ int run(const Options& opt) {
   sim::driveGains<Tree>(kp, kd);
 
   // References: the pelvis at the start pose, upright; feet where they start; half the weight per foot.
+  // The pelvis pose is held in the support frame of the two soles (wbc/support_frame.hpp): it
+  // follows the feet when they creep and the estimated base position when it drifts, so the legs
+  // never lean against the floor to reach a point fixed in the world (--world-reference does that).
   wbc::References<D> ref = wbc::holdReferences<D>(model, data, params, q0);  // mode 0: all contacts closed
   ref.frame[R::pelvis_frame].R = Matrix3::Identity();
   const Vector3 p0 = q0.template head<3>();
+  wbc::StanceAnchor<D> anchor;
+  const auto both_feet = D::Modes::template At<0>::active;
+  if (!anchor.capture(data, params, both_feet, SE3(Matrix3::Identity(), p0))) {  // data: kinematics of q0
+    std::fprintf(stderr, "%s: no support frame at the start pose\n", R::name);
+    return 2;
+  }
 
   const long n_ticks = long(std::lround(sched.end / robot.period()));
   std::vector<LogRow> log;
@@ -404,7 +416,16 @@ int run(const Options& opt) {
     fadedSine(t, sched.sway_begin, sched.sway_end, sched.amplitude, sched.frequency, y, dy, ddy);
     fadedSine(t, sched.squat_begin, sched.squat_end, sched.amplitude, sched.frequency, z, dz, ddz);
     auto& body_ref = ref.frame[R::pelvis_frame];
-    body_ref.p = p0 + Vector3(0, y, z);
+    bool anchored = false;
+    if (!opt.world_reference) {
+      forwardKinematics(model, data, q);
+      anchored = anchor.apply(data, params, body_ref);
+    }
+    if (!anchored) {
+      body_ref.R = Matrix3::Identity();
+      body_ref.p = p0;
+    }
+    body_ref.p += Vector3(0, y, z);
     body_ref.twist << 0, 0, 0, 0, dy, dz;
     body_ref.accel << 0, 0, 0, 0, ddy, ddz;
 

@@ -2,7 +2,7 @@
 # from spwbc_reference_controllers (compiled once per build, Release flags: Eigen's assertions are
 # off inside them, and their no-heap proof is the counting malloc of tests/common).
 add_executable(test_wbc test_wbc.cpp test_wbc_nomalloc.cpp test_wbc_replay.cpp test_torque_conversion.cpp test_serial_model.cpp
-  test_humanoid_wbc.cpp test_bad_input.cpp)
+  test_humanoid_wbc.cpp test_bad_input.cpp test_support_frame.cpp)
 target_link_libraries(test_wbc PRIVATE spwbc_test_common spwbc_reference_controllers)
 set_target_properties(test_wbc PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
 target_include_directories(test_wbc PRIVATE ${PROJECT_SOURCE_DIR}/tools)

@@ -170,7 +170,7 @@ class LocomotionPlanner {
   }
   Vector3 com() const { return meas_.p + meas_.R * mpc.model.com_in_body; }
   Vector3 comVelocity() const { return meas_.pdot + meas_.omega.cross(meas_.R * mpc.model.com_in_body); }
-  Scalar yaw() const { return std::atan2(meas_.R(1, 0), meas_.R(0, 0)); }
+  Scalar yaw() const { return yawOf(meas_.R); }
   FootstepInput footstepInput() const {
     FootstepInput f;
     f.com = com();

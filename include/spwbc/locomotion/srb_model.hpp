@@ -45,7 +45,7 @@ inline Matrix3 rotationFromEulerZYX(const Vector3& th) {
 inline Vector3 eulerZYXFromRotation(const Matrix3& R, Scalar yaw_near = 0.0) {
   const Scalar pitch = std::asin(R(2, 0) < -1.0 ? 1.0 : (R(2, 0) > 1.0 ? -1.0 : -R(2, 0)));
   const Scalar roll = std::atan2(R(2, 1), R(2, 2));
-  Scalar yaw = std::atan2(R(1, 0), R(0, 0));
+  Scalar yaw = yawOf(R);
   if (std::isfinite(yaw_near)) yaw = yaw_near + wrapAngle(yaw - yaw_near);
   return Vector3(roll, pitch, yaw);
 }

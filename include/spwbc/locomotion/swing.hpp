@@ -46,13 +46,6 @@ inline Scalar wrapAngle(Scalar a) {
   if (a <= 0.0) a += 2.0 * pi;
   return a - pi;
 }
-/// Rotation about world z.
-inline Matrix3 rotZ(Scalar yaw) {
-  Matrix3 R;
-  const Scalar c = std::cos(yaw), s = std::sin(yaw);
-  R << c, -s, 0, s, c, 0, 0, 0, 1;
-  return R;
-}
 
 /// One swing of one foot (S1-S3), evaluated at time t since lift-off.
 struct SwingTrajectory {

@@ -72,4 +72,16 @@ inline Vector3 quatLog(const Quaternion& q_in) {
   return k * v;
 }
 
+/// Rotation about world z by yaw ψ.
+inline Matrix3 rotZ(Scalar yaw) {
+  Matrix3 R;
+  const Scalar c = std::cos(yaw), s = std::sin(yaw);
+  R << c, -s, 0, s, c, 0, 0, 0, 1;
+  return R;
+}
+
+/// Heading ψ of R: the yaw of its x axis projected on the horizontal plane, atan2(R₁₀, R₀₀)
+/// (the ψ of the Z-Y-X Euler angles).
+inline Scalar yawOf(const Matrix3& R) { return std::atan2(R(1, 0), R(0, 0)); }
+
 }  // namespace spwbc

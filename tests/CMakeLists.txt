@@ -11,6 +11,10 @@ target_compile_definitions(spwbc_test_common PUBLIC EIGEN_RUNTIME_NO_MALLOC
 # eigen_assert) even in Release builds: without -UNDEBUG the no-heap tests could not fail on an
 # Eigen allocation.
 target_compile_options(spwbc_test_common PUBLIC ${SPWBC_WARNINGS} -UNDEBUG)
+# Test code is compiled at -O1 whatever the build type (it checks results, never speed; the
+# controllers the tests link come from spwbc_reference_controllers at the build's -O3): 38 % less
+# compile time than -O3 on the largest test binary (docs/benchmarks.md, compile cost).
+target_compile_options(spwbc_test_common PUBLIC -O1)
 # The tests are unity builds (below): a test file's anonymous-namespace fixture is then "from an
 # included file" for GCC's -Wsubobject-linkage, a false alarm inside one translation unit.
 target_compile_options(spwbc_test_common PUBLIC $<$<CXX_COMPILER_ID:GNU>:-Wno-subobject-linkage>)
@@ -81,3 +85,38 @@ foreach(dir ${SPWBC_TEST_SUBDIRS})
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# ASan + UBSan copies of the layer binaries with the most index arithmetic (the QP with its status
+# fuzz, the loop solvers): same sources and libraries, instrumented, label `sanitizers`, so every
+# `.ci/run` fails on an out-of-bounds access, a use after free, a leak or undefined behaviour in
+# them. scripts/test_sanitizers.sh builds a wider set (with the dynamics) for local runs.
+option(SPWBC_SANITIZER_TESTS "Build ASan + UBSan copies of the QP and loop test binaries" ON)
+if(SPWBC_SANITIZER_TESTS AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set(SPWBC_SANITIZE_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  # the counting allocator must know that ASan owns malloc (alloc_counter.cpp)
+  add_library(spwbc_test_common_asan STATIC common/alloc_counter.cpp)
+  target_include_directories(spwbc_test_common_asan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
+  target_link_libraries(spwbc_test_common_asan PUBLIC spwbc::spwbc GTest::gtest GTest::gtest_main)
+  get_target_property(_defs spwbc_test_common INTERFACE_COMPILE_DEFINITIONS)
+  get_target_property(_opts spwbc_test_common INTERFACE_COMPILE_OPTIONS)
+  target_compile_definitions(spwbc_test_common_asan PUBLIC ${_defs})
+  target_compile_options(spwbc_test_common_asan PUBLIC ${_opts})
+  target_compile_options(spwbc_test_common_asan PRIVATE ${SPWBC_SANITIZE_FLAGS})
+  foreach(binary spwbc_tests_qp spwbc_tests_loops)
+    get_target_property(_src ${binary} SOURCES)
+    get_target_property(_inc ${binary} INCLUDE_DIRECTORIES)
+    get_target_property(_libs ${binary} LINK_LIBRARIES)
+    list(TRANSFORM _libs REPLACE "^spwbc_test_common$" spwbc_test_common_asan)
+    add_executable(${binary}_asan ${_src})
+    if(_inc)
+      target_include_directories(${binary}_asan PRIVATE ${_inc})
+    endif()
+    target_link_libraries(${binary}_asan PRIVATE ${_libs})
+    target_compile_options(${binary}_asan PRIVATE ${SPWBC_SANITIZE_FLAGS})
+    target_link_options(${binary}_asan PRIVATE ${SPWBC_SANITIZE_FLAGS})
+    set_target_properties(${binary}_asan PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
+    add_test(NAME ${binary}_asan COMMAND ${binary}_asan --gtest_brief=1)
+    set_tests_properties(${binary}_asan PROPERTIES LABELS sanitizers TIMEOUT 900 ENVIRONMENT
+      "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+  endforeach()
+endif()

@@ -10,10 +10,15 @@
 //           ±0.5 rad/s, base ±0.2 m/s, loops closed by the forward solvers) and N on the sway
 //           sequence; counters p50, p99, p999, max [µs] per set, the ticks not Ok and the most
 //           HQP active-set changes in one tick (what bounds its work)
+//   replay  only with --replay=FILE (a recording of biped_sim --record FILE): every recorded tick
+//           in order (each in its recorded mode, warm-started from the previous one as in the
+//           simulation), each timed alone; counters n, p50, p99, p999, max [µs], not_ok, degraded
+//           and max_iters
 // Then prints Table V per robot (sizes from the problem types, JDT, QP time, RD speed-up) beside
 // the paper's figures and writes bench_rd_vs_fd.md / .json in the working directory.
 // Run: ./bench_rd_vs_fd --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 //      ./bench_rd_vs_fd --worst_ticks=100000 --benchmark_filter=worst
+//      ./bench_rd_vs_fd --replay=rec.bin --benchmark_filter=replay
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -29,6 +34,7 @@
 
 #include "spwbc/robots/biped_stance.hpp"
 #include "percentile.hpp"
+#include "state_record.hpp"
 #include "sim_robots.hpp"  // the six controllers: extern templates, compiled in examples/reference_controllers
 #include "spwbc/wbc/hold_references.hpp"
 
@@ -40,6 +46,7 @@ constexpr int kStates = 16;
 /// A robot under benchmark: its model, states along a slow sway/squat, references, controllers.
 template <class D, class Stack>
 struct Bench {
+  using Description = D;
   using Tree = typename D::Tree;
   static constexpr int NQ = Tree::NQ, NV = Tree::NV;
   template <wbc::Formulation F>
@@ -157,6 +164,15 @@ void jdtCase(benchmark::State& st, B& b) {
 
 long g_worst_ticks = 0;  // --worst_ticks=N
 
+/// Counters <prefix>p50, p99, p999, max of per-tick times [µs].
+void percentileCounters(benchmark::State& st, const std::string& prefix, std::vector<double>& us) {
+  using examples::percentile;
+  st.counters[prefix + "p50"] = percentile(us, 0.5);
+  st.counters[prefix + "p99"] = percentile(us, 0.99);
+  st.counters[prefix + "p999"] = percentile(us, 0.999);
+  st.counters[prefix + "max"] = percentile(us, 1.0);
+}
+
 template <class C, class B>
 void worstCase(benchmark::State& st, C& c, B& b, int mode) {
   using Clock = std::chrono::steady_clock;
@@ -189,15 +205,39 @@ void worstCase(benchmark::State& st, C& c, B& b, int mode) {
     for (std::size_t k = 0; k < n; ++k) total += timedTick(b.q[k % kStates], b.v[k % kStates], k, sway_us);
     st.SetIterationTime(total * 1e-6 / double(2 * n));  // the mean tick
   }
-  using examples::percentile;
-  st.counters["rnd_p50"] = percentile(random_us, 0.5);
-  st.counters["rnd_p99"] = percentile(random_us, 0.99);
-  st.counters["rnd_p999"] = percentile(random_us, 0.999);
-  st.counters["rnd_max"] = percentile(random_us, 1.0);
-  st.counters["sway_p50"] = percentile(sway_us, 0.5);
-  st.counters["sway_p999"] = percentile(sway_us, 0.999);
-  st.counters["sway_max"] = percentile(sway_us, 1.0);
+  percentileCounters(st, "rnd_", random_us);
+  percentileCounters(st, "sway_", sway_us);
   st.counters["not_ok"] = double(not_ok);
+  st.counters["max_iters"] = double(max_iterations);
+}
+
+std::string g_replay;  // --replay=FILE
+
+template <class C, class D>
+void replayCase(benchmark::State& st, C& c, const std::vector<examples::RecordedTick<D>>& rec) {
+  using Clock = std::chrono::steady_clock;
+  std::vector<double> us;
+  us.reserve(rec.size());
+  typename C::Output out;
+  long not_ok = 0, degraded = 0;
+  int max_iterations = 0;
+  for (auto _ : st) {
+    double total = 0;
+    for (const auto& t : rec) {
+      const auto t0 = Clock::now();
+      const wbc::WbcStatus s = c.tick(t.q, t.v, t.ref, out);
+      us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+      total += us.back();
+      not_ok += s != wbc::WbcStatus::Ok;
+      degraded += s == wbc::WbcStatus::Degraded;
+      max_iterations = std::max(max_iterations, out.qp_iterations);
+    }
+    st.SetIterationTime(total * 1e-6 / double(std::max<std::size_t>(rec.size(), 1)));  // the mean tick
+  }
+  st.counters["n"] = double(rec.size());
+  percentileCounters(st, "", us);
+  st.counters["not_ok"] = double(not_ok);
+  st.counters["degraded"] = double(degraded);
   st.counters["max_iters"] = double(max_iterations);
 }
 
@@ -252,6 +292,22 @@ void registerRobot(const std::string& robot, B& (*get)()) {
     reg("FD", +[](B& b) -> FdC* { return b.fd.get(); });
     reg("DMC", +[](B& b) -> DmcC* { return b.dmc.get(); });
   });
+  if (!g_replay.empty()) {  // the recording is this robot's, or another's (then nothing is registered)
+    using D = typename B::Description;
+    static std::vector<examples::RecordedTick<D>> rec;
+    std::string error;
+    if (examples::readRecord<D>(g_replay, robot.c_str(), rec, error)) {
+      std::printf("replay: %zu ticks of %s from %s\n", rec.size(), robot.c_str(), g_replay.c_str());
+      auto replay = [&](const std::string& f, auto ctrl) {
+        benchmark::RegisterBenchmark((robot + "/" + f + "/replay").c_str(), [ctrl, get](benchmark::State& st) {
+          replayCase(st, *ctrl(get()), rec);
+        })->UseManualTime()->Iterations(1)->Unit(benchmark::kMicrosecond);
+      };
+      replay("RD", +[](B& b) -> RdC* { return b.rd.get(); });
+      replay("FD", +[](B& b) -> FdC* { return b.fd.get(); });
+      replay("DMC", +[](B& b) -> DmcC* { return b.dmc.get(); });
+    }
+  }
   benchmark::RegisterBenchmark((robot + "/FD/jdt").c_str(), [get](benchmark::State& st) { jdtCase(st, get()); })
       ->Unit(benchmark::kMicrosecond);
 }
@@ -306,13 +362,16 @@ HumanoidBench& humanoid() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  for (int i = 1; i < argc; ++i)  // --worst_ticks=N: ours, removed before Google Benchmark parses
-    if (std::string(argv[i]).rfind("--worst_ticks=", 0) == 0) {
-      g_worst_ticks = std::atol(argv[i] + 14);
-      for (int j = i; j + 1 < argc; ++j) argv[j] = argv[j + 1];
-      --argc;
-      --i;
-    }
+  // --worst_ticks=N and --replay=FILE: ours, removed before Google Benchmark parses the rest
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a.rfind("--worst_ticks=", 0) == 0) g_worst_ticks = std::atol(a.c_str() + 14);
+    else if (a.rfind("--replay=", 0) == 0) g_replay = a.substr(9);
+    else continue;
+    for (int j = i; j + 1 < argc; ++j) argv[j] = argv[j + 1];
+    --argc;
+    --i;
+  }
   benchmark::Initialize(&argc, argv);
   registerRobot<BipedBench>("biped", biped);
   registerRobot<HumanoidBench>("humanoid", humanoid);

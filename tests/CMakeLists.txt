@@ -86,11 +86,13 @@ foreach(dir ${SPWBC_TEST_SUBDIRS})
   endif()
 endforeach()
 
-# ASan + UBSan copies of the layer binaries with the most index arithmetic (the QP with its status
-# fuzz, the loop solvers): same sources and libraries, instrumented, label `sanitizers`, so every
-# `.ci/run` fails on an out-of-bounds access, a use after free, a leak or undefined behaviour in
-# them. scripts/test_sanitizers.sh builds a wider set (with the dynamics) for local runs.
-option(SPWBC_SANITIZER_TESTS "Build ASan + UBSan copies of the QP and loop test binaries" ON)
+# An ASan + UBSan build of the QP status fuzz (tests/qp/test_qp_fuzz.cpp: every Hessian kind, warm
+# starts from foreign working sets, the solver's bookkeeping on degenerate rows), label
+# `sanitizers`: every `.ci/run` fails on an out-of-bounds access, a use after free, a leak or
+# undefined behaviour in the QP. One file, because each instrumented test file costs 60-110 s of
+# compile (docs/benchmarks.md); scripts/test_sanitizers.sh builds the QP, dynamics and loop test
+# binaries so for local runs.
+option(SPWBC_SANITIZER_TESTS "Build the ASan + UBSan QP fuzz test" ON)
 if(SPWBC_SANITIZER_TESTS AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   set(SPWBC_SANITIZE_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   # the counting allocator must know that ASan owns malloc (alloc_counter.cpp)
@@ -100,23 +102,11 @@ if(SPWBC_SANITIZER_TESTS AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   get_target_property(_defs spwbc_test_common INTERFACE_COMPILE_DEFINITIONS)
   get_target_property(_opts spwbc_test_common INTERFACE_COMPILE_OPTIONS)
   target_compile_definitions(spwbc_test_common_asan PUBLIC ${_defs})
-  target_compile_options(spwbc_test_common_asan PUBLIC ${_opts})
-  target_compile_options(spwbc_test_common_asan PRIVATE ${SPWBC_SANITIZE_FLAGS})
-  foreach(binary spwbc_tests_qp spwbc_tests_loops)
-    get_target_property(_src ${binary} SOURCES)
-    get_target_property(_inc ${binary} INCLUDE_DIRECTORIES)
-    get_target_property(_libs ${binary} LINK_LIBRARIES)
-    list(TRANSFORM _libs REPLACE "^spwbc_test_common$" spwbc_test_common_asan)
-    add_executable(${binary}_asan ${_src})
-    if(_inc)
-      target_include_directories(${binary}_asan PRIVATE ${_inc})
-    endif()
-    target_link_libraries(${binary}_asan PRIVATE ${_libs})
-    target_compile_options(${binary}_asan PRIVATE ${SPWBC_SANITIZE_FLAGS})
-    target_link_options(${binary}_asan PRIVATE ${SPWBC_SANITIZE_FLAGS})
-    set_target_properties(${binary}_asan PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
-    add_test(NAME ${binary}_asan COMMAND ${binary}_asan --gtest_brief=1)
-    set_tests_properties(${binary}_asan PROPERTIES LABELS sanitizers TIMEOUT 900 ENVIRONMENT
-      "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
-  endforeach()
+  target_compile_options(spwbc_test_common_asan PUBLIC ${_opts} ${SPWBC_SANITIZE_FLAGS})
+  target_link_options(spwbc_test_common_asan PUBLIC ${SPWBC_SANITIZE_FLAGS})
+  add_executable(test_qp_fuzz_asan qp/test_qp_fuzz.cpp)
+  target_link_libraries(test_qp_fuzz_asan PRIVATE spwbc_test_common_asan)
+  add_test(NAME test_qp_fuzz_asan COMMAND test_qp_fuzz_asan --gtest_brief=1)
+  set_tests_properties(test_qp_fuzz_asan PROPERTIES LABELS "sanitizers;fuzz" TIMEOUT 900 COST 100 ENVIRONMENT
+    "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
 endif()

@@ -28,6 +28,7 @@
 #include <spwbc/wbc/serial_model.hpp>
 
 #include "../percentile.hpp"
+#include "../state_record.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -53,6 +54,7 @@ struct Options {
   std::string robot = "biped";
   std::string controller = "rd";
   std::string out_dir;  // empty: no CSV
+  std::string record;   // empty: no recording of the controller inputs
   Scalar duration = -1;  // < 0: the whole schedule
   bool disturbances = true;
   bool quick = false;
@@ -216,6 +218,7 @@ bool parse(int argc, char** argv, Options& o) {
     else if (a == "--robot") o.robot = next("biped|humanoid");
     else if (a == "--duration") o.duration = std::atof(next("seconds"));
     else if (a == "--out") o.out_dir = next("a directory");
+    else if (a == "--record") o.record = next("a file");
     else if (a == "--no-disturbances") o.disturbances = false;
     else if (a == "--quick") o.quick = true;
     else if (a == "--ground-truth") o.ground_truth = true;
@@ -229,7 +232,7 @@ bool parse(int argc, char** argv, Options& o) {
     }
     else if (a == "-h" || a == "--help") {
       std::puts("biped_sim [--robot biped|humanoid] [--controller rd|fd|dmc] [--duration S] [--out DIR] [--no-disturbances] [--quick]\n"
-                "          [--ground-truth] [--world-reference]\n"
+                "          [--ground-truth] [--world-reference] [--record FILE]\n"
                 "          [--drop-height M] [--body-gains KP_LIN,KD_LIN,KP_ANG,KD_ANG] [--floor-friction MU]");
       std::exit(0);
     } else {
@@ -343,6 +346,11 @@ int run(const Options& opt) {
   }
 
   const long n_ticks = long(std::lround(sched.end / robot.period()));
+  examples::StateRecorder<D> recorder;  // --record: every tick's (q, v, references), for bench_rd_vs_fd --replay
+  if (!opt.record.empty() && !recorder.open(opt.record, R::name)) {
+    std::fprintf(stderr, "cannot write %s\n", opt.record.c_str());
+    return 2;
+  }
   std::vector<LogRow> log;
   log.reserve(std::size_t(n_ticks) + 1);
   std::vector<double> tick_us;
@@ -431,6 +439,7 @@ int run(const Options& opt) {
 
     float us = 0;
     if (!safety.engaged()) {
+      recorder.write(q, v, ref);
       const auto c0 = std::chrono::steady_clock::now();
       const wbc::WbcStatus st = ctrl->tick(q, v, ref, out);
       const auto c1 = std::chrono::steady_clock::now();
@@ -536,6 +545,11 @@ int run(const Options& opt) {
       if (!events.empty()) events.back().fell = true;
       break;
     }
+  }
+
+  if (!opt.record.empty()) {
+    if (!recorder.close()) std::fprintf(stderr, "writing %s failed\n", opt.record.c_str());
+    else std::printf("recorded %ld ticks in %s\n", recorder.count(), opt.record.c_str());
   }
 
   // --- Summary ----------------------------------------------------------------------------------

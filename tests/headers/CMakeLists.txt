@@ -27,7 +27,8 @@ foreach(cxx g++-12 clang++-14)
               -DINCLUDES=${PROJECT_SOURCE_DIR}/include\;/usr/include/eigen3
               -DSOURCES=${CMAKE_CURRENT_BINARY_DIR}/all_headers.cpp
               -P ${CMAKE_CURRENT_SOURCE_DIR}/compile_strict.cmake)
-    set_tests_properties(headers_strict_${cxx} PROPERTIES LABELS "headers;unit" TIMEOUT 600)
+    # the longest CTests (GCC: ~2 min): COST makes a fresh `ctest -j` start them first, beside the rest
+    set_tests_properties(headers_strict_${cxx} PROPERTIES LABELS "headers;unit" TIMEOUT 600 COST 1000)
   else()
     message(WARNING "${cxx} not found: the strict header test for it is not registered")
   endif()

@@ -1,0 +1,128 @@
+#pragma once
+/// @file state_record.hpp
+/// A recording of a controller's inputs, one record per tick: the state (q, v) and the References
+/// the tick read, so that a simulated run can be replayed tick by tick outside the simulator
+/// (biped_sim --record FILE writes one; bench_rd_vs_fd --replay=FILE times and checks it).
+///
+/// File: a RecordHeader, then per tick the doubles of recordFields() in host byte order: mode, q (NQ), v (NV), per frame R (row-major 9), p (3), twist (6), accel (6), per
+/// contact wrench (6), posture q (NQ) and v (NV), CoM p (3), twist (6), accel (6).
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "spwbc/wbc/references.hpp"
+
+namespace spwbc::examples {
+
+struct RecordHeader {
+  char magic[8] = {'S', 'P', 'W', 'B', 'R', 'E', 'C', '1'};
+  char robot[16] = {};
+  std::int32_t nq = 0, nv = 0, nf = 0, nct = 0;
+};
+
+/// Calls f(pointer, count) on every field of one record, in file order (the writer and the reader
+/// share this walk, so they cannot disagree).
+template <class D, class F>
+void recordFields(double& mode, Vec<D::Tree::NQ>& q, Vec<D::Tree::NV>& v, wbc::References<D>& r, F&& f) {
+  f(&mode, 1);
+  f(q.data(), int(q.size()));
+  f(v.data(), int(v.size()));
+  auto frame = [&](wbc::FrameReference& x) {
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) f(&x.R(i, j), 1);
+    f(x.p.data(), 3);
+    f(x.twist.data(), 6);
+    f(x.accel.data(), 6);
+  };
+  for (auto& x : r.frame) frame(x);
+  for (auto& w : r.wrench) f(w.data(), 6);
+  f(r.q.data(), int(r.q.size()));
+  f(r.v.data(), int(r.v.size()));
+  frame(r.com);
+}
+
+/// Writes records through a stdio buffer allocated at open() (no allocation per record).
+template <class D>
+class StateRecorder {
+ public:
+  ~StateRecorder() { close(); }
+  bool open(const std::string& path, const char* robot) {
+    f_ = std::fopen(path.c_str(), "wb");
+    if (!f_) return false;
+    buffer_.resize(std::size_t(1) << 20);
+    std::setvbuf(f_, buffer_.data(), _IOFBF, buffer_.size());
+    RecordHeader h;
+    std::strncpy(h.robot, robot, sizeof h.robot - 1);
+    h.nq = D::Tree::NQ;
+    h.nv = D::Tree::NV;
+    h.nf = D::Frames::N;
+    h.nct = D::Contacts::N;
+    return std::fwrite(&h, sizeof h, 1, f_) == 1;
+  }
+  void write(const Vec<D::Tree::NQ>& q, const Vec<D::Tree::NV>& v, const wbc::References<D>& r) {
+    if (!f_) return;
+    double mode = r.mode;
+    Vec<D::Tree::NQ> qq = q;
+    Vec<D::Tree::NV> vv = v;
+    wbc::References<D> rr = r;
+    recordFields<D>(mode, qq, vv, rr, [&](double* p, int n) { ok_ = ok_ && std::fwrite(p, sizeof(double), std::size_t(n), f_) == std::size_t(n); });
+    ++count_;
+  }
+  /// Flushes and closes; false if any write failed.
+  bool close() {
+    if (f_) {
+      ok_ = std::fclose(f_) == 0 && ok_;
+      f_ = nullptr;
+    }
+    return ok_;
+  }
+  long count() const { return count_; }
+
+ private:
+  std::FILE* f_ = nullptr;
+  std::vector<char> buffer_;
+  bool ok_ = true;
+  long count_ = 0;
+};
+
+/// One recorded tick.
+template <class D>
+struct RecordedTick {
+  Vec<D::Tree::NQ> q;
+  Vec<D::Tree::NV> v;
+  wbc::References<D> ref;
+};
+
+/// Reads a recording of robot `robot`; false with a message in `error` on a missing file, another
+/// robot or sizes that differ from D's.
+template <class D>
+bool readRecord(const std::string& path, const char* robot, std::vector<RecordedTick<D>>& out, std::string& error) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) {
+    error = "cannot open " + path;
+    return false;
+  }
+  RecordHeader h, expect;
+  const bool header_ok = std::fread(&h, sizeof h, 1, f) == 1 && std::memcmp(h.magic, expect.magic, 8) == 0;
+  if (!header_ok || std::strncmp(h.robot, robot, sizeof h.robot) != 0 || h.nq != D::Tree::NQ || h.nv != D::Tree::NV ||
+      h.nf != D::Frames::N || h.nct != D::Contacts::N) {
+    error = path + ": not a recording of " + robot;
+    std::fclose(f);
+    return false;
+  }
+  bool ok = true;
+  while (ok) {
+    RecordedTick<D> t;
+    double mode = 0;
+    recordFields<D>(mode, t.q, t.v, t.ref, [&](double* p, int n) { ok = ok && std::fread(p, sizeof(double), std::size_t(n), f) == std::size_t(n); });
+    if (!ok) break;
+    t.ref.mode = int(mode);
+    out.push_back(t);
+  }
+  std::fclose(f);
+  return true;
+}
+
+}  // namespace spwbc::examples

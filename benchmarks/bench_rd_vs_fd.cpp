@@ -212,6 +212,7 @@ void worstCase(benchmark::State& st, C& c, B& b, int mode) {
 }
 
 std::string g_replay;  // --replay=FILE
+bool g_replay_loaded = false;
 
 template <class C, class D>
 void replayCase(benchmark::State& st, C& c, const std::vector<examples::RecordedTick<D>>& rec) {
@@ -298,6 +299,7 @@ void registerRobot(const std::string& robot, B& (*get)()) {
     std::string error;
     if (examples::readRecord<D>(g_replay, robot.c_str(), rec, error)) {
       std::printf("replay: %zu ticks of %s from %s\n", rec.size(), robot.c_str(), g_replay.c_str());
+      g_replay_loaded = true;
       auto replay = [&](const std::string& f, auto ctrl) {
         benchmark::RegisterBenchmark((robot + "/" + f + "/replay").c_str(), [ctrl, get](benchmark::State& st) {
           replayCase(st, *ctrl(get()), rec);
@@ -375,6 +377,11 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   registerRobot<BipedBench>("biped", biped);
   registerRobot<HumanoidBench>("humanoid", humanoid);
+  if (!g_replay.empty() && !g_replay_loaded) {
+    std::fprintf(stderr, "--replay=%s: cannot read it as a recording of a reference robot (biped_sim --record)\n",
+                 g_replay.c_str());
+    return 2;
+  }
   TableReporter rep;
   benchmark::RunSpecifiedBenchmarks(&rep);
 

@@ -7,7 +7,9 @@ function(spwbc_add_mjcf_generator robot)
   set(exe spwbc_${robot}_mjcf)
   add_executable(${exe} ${robot}_mjcf.cpp)
   target_link_libraries(${exe} PRIVATE spwbc::spwbc)
-  target_compile_options(${exe} PRIVATE ${SPWBC_WARNINGS})
+  # -O1: run once per regeneration, so compile time is what counts (and the output is the same at
+  # any -O: IEEE double arithmetic without contraction or vectorisation, below)
+  target_compile_options(${exe} PRIVATE ${SPWBC_WARNINGS} -O1)
   # The committed file must not depend on the build machine: no FMA contraction, no SIMD-width
   # dependent summation order in Eigen (the inertias about the CoM are computed, not copied).
   target_compile_definitions(${exe} PRIVATE EIGEN_DONT_VECTORIZE)
@@ -35,7 +37,7 @@ spwbc_add_mjcf_generator(humanoid)
 add_executable(spwbc_hqp_replay hqp_replay.cpp)
 target_include_directories(spwbc_hqp_replay PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(spwbc_hqp_replay PRIVATE spwbc::spwbc)
-target_compile_options(spwbc_hqp_replay PRIVATE ${SPWBC_WARNINGS})
+target_compile_options(spwbc_hqp_replay PRIVATE ${SPWBC_WARNINGS} -O1)  # a diagnostic tool: compile time counts
 
 # The model generator (MJCF/URDF -> header) and its CMake function spwbc_generate_model().
 add_subdirectory(codegen)

@@ -213,6 +213,7 @@ void worstCase(benchmark::State& st, C& c, B& b, int mode) {
 
 std::string g_replay;  // --replay=FILE
 bool g_replay_loaded = false;
+std::string g_replay_error;  // why the first robot's read failed (the file, or whose it is not)
 
 template <class C, class D>
 void replayCase(benchmark::State& st, C& c, const std::vector<examples::RecordedTick<D>>& rec) {
@@ -297,7 +298,9 @@ void registerRobot(const std::string& robot, B& (*get)()) {
     using D = typename B::Description;
     static std::vector<examples::RecordedTick<D>> rec;
     std::string error;
-    if (examples::readRecord<D>(g_replay, robot.c_str(), rec, error)) {
+    if (!examples::readRecord<D>(g_replay, robot.c_str(), rec, error)) {
+      if (g_replay_error.empty()) g_replay_error = error;
+    } else {
       std::printf("replay: %zu ticks of %s from %s\n", rec.size(), robot.c_str(), g_replay.c_str());
       g_replay_loaded = true;
       auto replay = [&](const std::string& f, auto ctrl) {
@@ -378,8 +381,8 @@ int main(int argc, char** argv) {
   registerRobot<BipedBench>("biped", biped);
   registerRobot<HumanoidBench>("humanoid", humanoid);
   if (!g_replay.empty() && !g_replay_loaded) {
-    std::fprintf(stderr, "--replay=%s: cannot read it as a recording of a reference robot (biped_sim --record)\n",
-                 g_replay.c_str());
+    std::fprintf(stderr, "--replay: %s (a recording of a reference robot comes from biped_sim --record)\n",
+                 g_replay_error.c_str());
     return 2;
   }
   TableReporter rep;

@@ -4,8 +4,9 @@
 /// the tick read, so that a simulated run can be replayed tick by tick outside the simulator
 /// (biped_sim --record FILE writes one; bench_rd_vs_fd --replay=FILE times and checks it).
 ///
-/// File: a RecordHeader, then per tick the doubles of recordFields() in host byte order: mode, q (NQ), v (NV), per frame R (row-major 9), p (3), twist (6), accel (6), per
-/// contact wrench (6), posture q (NQ) and v (NV), CoM p (3), twist (6), accel (6).
+/// File: a RecordHeader, then per tick the doubles of recordFields() in host byte order: mode,
+/// q (NQ), v (NV), per frame R (row-major 9), p (3), twist (6), accel (6), per contact wrench (6),
+/// posture q (NQ) and v (NV), CoM p (3), twist (6), accel (6).
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -23,13 +24,14 @@ struct RecordHeader {
 };
 
 /// Calls f(pointer, count) on every field of one record, in file order (the writer and the reader
-/// share this walk, so they cannot disagree).
-template <class D, class F>
-void recordFields(double& mode, Vec<D::Tree::NQ>& q, Vec<D::Tree::NV>& v, wbc::References<D>& r, F&& f) {
+/// share this walk, so they cannot disagree). The writer passes const objects (f gets const
+/// double*), the reader mutable ones.
+template <class Mode, class Q, class V, class Refs, class F>
+void recordFields(Mode& mode, Q& q, V& v, Refs& r, F&& f) {
   f(&mode, 1);
   f(q.data(), int(q.size()));
   f(v.data(), int(v.size()));
-  auto frame = [&](wbc::FrameReference& x) {
+  auto frame = [&](auto& x) {
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) f(&x.R(i, j), 1);
     f(x.p.data(), 3);
@@ -63,11 +65,10 @@ class StateRecorder {
   }
   void write(const Vec<D::Tree::NQ>& q, const Vec<D::Tree::NV>& v, const wbc::References<D>& r) {
     if (!f_) return;
-    double mode = r.mode;
-    Vec<D::Tree::NQ> qq = q;
-    Vec<D::Tree::NV> vv = v;
-    wbc::References<D> rr = r;
-    recordFields<D>(mode, qq, vv, rr, [&](double* p, int n) { ok_ = ok_ && std::fwrite(p, sizeof(double), std::size_t(n), f_) == std::size_t(n); });
+    const double mode = r.mode;
+    recordFields(mode, q, v, r, [&](const double* p, int n) {
+      ok_ = ok_ && std::fwrite(p, sizeof(double), std::size_t(n), f_) == std::size_t(n);
+    });
     ++count_;
   }
   /// Flushes and closes; false if any write failed.
@@ -116,7 +117,9 @@ bool readRecord(const std::string& path, const char* robot, std::vector<Recorded
   while (ok) {
     RecordedTick<D> t;
     double mode = 0;
-    recordFields<D>(mode, t.q, t.v, t.ref, [&](double* p, int n) { ok = ok && std::fread(p, sizeof(double), std::size_t(n), f) == std::size_t(n); });
+    recordFields(mode, t.q, t.v, t.ref, [&](double* p, int n) {
+      ok = ok && std::fread(p, sizeof(double), std::size_t(n), f) == std::size_t(n);
+    });
     if (!ok) break;
     t.ref.mode = int(mode);
     out.push_back(t);

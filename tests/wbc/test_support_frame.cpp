@@ -6,6 +6,8 @@
 #include <spwbc/robots/biped_wbc.hpp>
 #include <spwbc/wbc/support_frame.hpp>
 
+#include "alloc_counter.hpp"
+
 #include <cmath>
 
 // The file's own scope: the layer's tests share one unity-built translation unit.
@@ -74,7 +76,11 @@ TEST(StanceAnchor, FollowsRigidMotionsOfTheFeet) {
   const SE3 T(rotZ(0.7), Vector3(1.0, -2.0, 0.0));
   f.place(0, T.R * rotZ(0.05), T.R * Vector3(0.01, 0.1, 0.0) + T.p);
   f.place(1, T.R * rotZ(-0.05), T.R * Vector3(-0.01, -0.1, 0.0) + T.p);
-  ASSERT_TRUE(anchor.apply(f.data, f.params, ref));
+  {
+    test::NoMallocScope guard;  // per tick in a controller loop: no heap
+    ASSERT_TRUE(anchor.apply(f.data, f.params, ref));
+    EXPECT_EQ(guard.allocations(), 0);
+  }
   const SE3 expected = T * pelvis;
   EXPECT_LT((ref.p - expected.p).norm(), 1e-13);
   EXPECT_LT((ref.R - expected.R).norm(), 1e-14);

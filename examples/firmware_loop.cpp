@@ -29,7 +29,7 @@
 #include <vector>
 
 #include "percentile.hpp"
-#include "reference_controllers.hpp"  // the biped's controllers: extern templates
+#include "reference_biped.hpp"  // the biped's controllers: extern templates
 #include "spwbc/hardware/robot_interface.hpp"
 #include "spwbc/hardware/state_update.hpp"
 #include "spwbc/robots/biped_stance.hpp"

@@ -12,4 +12,8 @@ cmake --build build --parallel "$(nproc)"
 # The second reference robot (parallelogram knees, 2RSS-1U ankles, arms) under the same controller
 # template: the same schedule.
 ./build/examples/sim/biped_sim --robot humanoid --controller rd --out build/sim_logs
+# Walking (docs/locomotion.md): gait schedule, centroidal MPC and swing trajectories feeding the
+# WBC, 0.5 m/s for 3.5 s under FD-WBC (RD-WBC does not walk yet; --walk without --quick runs the
+# whole walk -> fast walk -> run profile, which falls at the fast walk).
+./build/examples/sim/biped_sim --walk --quick --controller fd --out build/sim_logs/walk
 ./build/benchmarks/bench_dynamics --benchmark_repetitions=3 --benchmark_report_aggregates_only=true

@@ -15,11 +15,10 @@ target_compile_definitions(spwbc_sim INTERFACE SPWBC_BIPED_MJCF="${PROJECT_SOURC
 # The example biped_sim: standing, sway / squat tracking and the paper's ball disturbances under
 # RD-WBC, FD-WBC or DMC, for each reference robot. The controllers come compiled from
 # spwbc_reference_controllers (examples/reference_controllers), so an edit of the example does not
-# recompile them; the example and its controller factories (sim_controllers.cpp) are one unity
-# translation unit (they share the robots' instantiations).
-add_executable(biped_sim biped_sim.cpp sim_controllers.cpp)
+# recompile them; so do their factories behind the run-time interface sim_controllers.hpp, so the
+# example never instantiates a controller class. --walk runs the locomotion planner.
+add_executable(biped_sim biped_sim.cpp)
 target_link_libraries(biped_sim PRIVATE spwbc_sim)
-set_target_properties(biped_sim PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
 target_compile_options(biped_sim PRIVATE ${SPWBC_WARNINGS})
 
 # A few seconds of simulation (standing, one sway period, one sagittal push): exit code 0 = the
@@ -30,6 +29,13 @@ if(SPWBC_BUILD_TESTS)
     set_tests_properties(biped_sim_quick_${_ctrl} PROPERTIES LABELS mujoco TIMEOUT 300)
     add_test(NAME humanoid_sim_quick_${_ctrl} COMMAND biped_sim --robot humanoid --quick --controller ${_ctrl})
     set_tests_properties(humanoid_sim_quick_${_ctrl} PROPERTIES LABELS mujoco TIMEOUT 300)
+    # Walking (docs/locomotion.md): 0.5 m/s for 3.5 s on the state estimator; exit code 0 = stayed
+    # up and the mean forward speed of the second half is within 30 % of the command. FD-WBC and
+    # DMC only: RD-WBC falls at the first step (docs/locomotion.md, "In MuJoCo").
+    if(NOT _ctrl STREQUAL "rd")
+      add_test(NAME biped_walk_quick_${_ctrl} COMMAND biped_sim --walk --quick --controller ${_ctrl})
+      set_tests_properties(biped_walk_quick_${_ctrl} PROPERTIES LABELS mujoco TIMEOUT 300)
+    endif()
     # The soak (docs/reliability.md): 15 simulated minutes of standing after the Fig. 7 pushes and
     # the 20 drops, on the state estimator; exit code 0 = stayed up. Several minutes of CPU each, so
     # a local check outside CI: ctest --test-dir build -C soak -L soak

@@ -10,7 +10,8 @@
 ///   biped_sim [--robot biped|humanoid] [--controller rd|fd|dmc] [--duration S] [--out DIR]
 ///             [--no-disturbances] [--quick] [--drop-height M]
 ///
-/// Exit code: 0 the robot stayed up, 1 it fell, 2 set-up error.
+/// Exit code: 0 the robot stayed up, 1 it fell, 2 set-up error, 3 (--walk) it did not keep the
+/// commanded speed.
 ///
 /// The loop (1 kHz): backend.read() → SafetySupervisor (reading checks) → updateState
 /// (actuated joints from the reading, passive joints by the loop forward solvers, base from
@@ -22,7 +23,12 @@
 #include <sim_sensors.hpp>
 
 #include <spwbc/estimation/estimation.hpp>
+#include <spwbc/algorithms/bias_acceleration.hpp>
+#include <spwbc/algorithms/jacobian.hpp>
 #include <spwbc/hardware/hardware.hpp>
+#include <spwbc/locomotion/planner.hpp>
+#include <spwbc/locomotion/srb_model.hpp>
+#include <spwbc/locomotion/wbc_interface.hpp>
 #include <spwbc/wbc/hold_references.hpp>
 #include <spwbc/wbc/support_frame.hpp>
 #include <spwbc/wbc/serial_model.hpp>
@@ -63,7 +69,30 @@ struct Options {
   Scalar body_gains[4] = {60, 15, 150, 25};  // kp_lin, kd_lin, kp_ang, kd_ang of eq. 18
   Scalar floor_friction = 1.0;  // MuJoCo's sliding friction of the floor and soles (the controllers assume 0.6)
   Scalar drop_height = 0.3;  // [m] (Fig. 9's ball: 5 kg; 0.3 m → 12.1 N s, see docs/simulation.md)
+  // Locomotion (--walk): the planner of include/spwbc/locomotion/ feeds the controller.
+  bool walk = false;
+  Scalar walk_speed = -1;  // < 0: the speed profile walk → fast walk → run → stand (Table II)
+  Scalar yaw_rate = 0;     // [rad/s] commanded with a fixed --walk-speed
+  Scalar swing_gains[4] = {400, 40, 200, 30};  // kp_lin, kd_lin, kp_ang, kd_ang of the swing-foot task
+  Scalar walk_height_offset = 0;  // [m] CoM height command relative to the start pose
+  Scalar wrench_weight = -1;      // weight of the contact-wrench task (< 0: the task's default)
+  Scalar loop_force_weight = -1;  // weight of the loop-force minimisation (< 0: the task's default)
+  Scalar lift_height = 0.04;      // [m] swing apex (h of S2; the library's default is 0.08)
+  Scalar walk_timing[2] = {-1, -1};  // walk gait period, stance [s] (< 0: GaitSettings' default)
+  Scalar contact_height = 0;      // [m] > 0: a swing sole lower than this counts as touched down (0: schedule only)
 };
+
+/// The commanded forward speed of --walk: piecewise constant segments (the planner ramps them at
+/// 0.8 m/s²). The profile accelerates through the three gaits of the gait table (docs/locomotion.md)
+/// and stops; --walk-speed V holds V after a second of standing.
+struct WalkSegment {
+  Scalar t_end, speed, yaw_rate;
+};
+std::vector<WalkSegment> walkSegments(const Options& o) {
+  if (o.walk_speed >= 0) return {{1.0, 0, 0}, {o.duration > 0 ? o.duration : 10.0, o.walk_speed, o.yaw_rate}};
+  if (o.quick) return {{0.5, 0, 0}, {4.0, 0.5, 0}};
+  return {{1.0, 0, 0}, {6.0, 0.5, 0}, {11.0, 0.9, 0}, {16.0, 1.6, 0}, {21.0, 0, 0}};
+}
 
 enum class EventKind { Sagittal, Coronal, Drop };
 const char* to_string(EventKind k) {
@@ -101,7 +130,10 @@ const Vector3 kDropPoint(0.0, 0.0, 0.45);             // on the torso (its CoM i
 
 Schedule makeSchedule(const Options& o) {
   Schedule s;
-  if (o.quick) {
+  if (o.walk) {  // no sway, squat or disturbance: the planner makes the references
+    s.settle_end = s.sway_begin = s.sway_end = s.squat_begin = s.squat_end = 0;
+    s.end = walkSegments(o).back().t_end;
+  } else if (o.quick) {
     s.settle_end = 0.5;
     s.sway_begin = 0.5;
     s.sway_end = 2.5;  // one period
@@ -190,6 +222,9 @@ struct LogRow {
   float force[2][3];       // the controller's contact forces per foot, world [N]
   float min_lambda_c;      // smallest friction-pyramid coefficient of the DS solution [N]
   int status, qp_status, fallback, motor_limit_exceeded, qp_iterations, safe_mode, event;
+  int mode;                // contact mode of the tick (wbc::ContactPhase: DS 0, LS 1, RS 2, NS 3)
+  float v_cmd;             // --walk: the planner's ramped forward speed command [m/s]
+  float sole[2][3], sole_ref[2][3];  // sole centres (controller's state) and their references, world [m]
 };
 
 struct EventResult {
@@ -224,7 +259,24 @@ bool parse(int argc, char** argv, Options& o) {
     else if (a == "--ground-truth") o.ground_truth = true;
     else if (a == "--world-reference") o.world_reference = true;
     else if (a == "--drop-height") o.drop_height = std::atof(next("metres"));
+    else if (a == "--walk") o.walk = true;
+    else if (a == "--walk-speed") {
+      o.walk = true;
+      o.walk_speed = std::atof(next("m/s"));
+    } else if (a == "--yaw-rate") o.yaw_rate = std::atof(next("rad/s"));
     else if (a == "--floor-friction") o.floor_friction = std::atof(next("mu"));
+    else if (a == "--swing-gains") {
+      const char* g = next("KP_LIN,KD_LIN,KP_ANG,KD_ANG");
+      if (std::sscanf(g, "%lf,%lf,%lf,%lf", &o.swing_gains[0], &o.swing_gains[1], &o.swing_gains[2], &o.swing_gains[3]) != 4)
+        return false;
+    } else if (a == "--walk-height") o.walk_height_offset = std::atof(next("metres"));
+    else if (a == "--contact-height") o.contact_height = std::atof(next("metres"));
+    else if (a == "--lift-height") o.lift_height = std::atof(next("metres"));
+    else if (a == "--walk-timing") {
+      if (std::sscanf(next("PERIOD,STANCE"), "%lf,%lf", &o.walk_timing[0], &o.walk_timing[1]) != 2) return false;
+    }
+    else if (a == "--wrench-weight") o.wrench_weight = std::atof(next("weight"));
+    else if (a == "--loop-force-weight") o.loop_force_weight = std::atof(next("weight"));
     else if (a == "--body-gains") {
       const char* g = next("KP_LIN,KD_LIN,KP_ANG,KD_ANG");
       if (std::sscanf(g, "%lf,%lf,%lf,%lf", &o.body_gains[0], &o.body_gains[1], &o.body_gains[2], &o.body_gains[3]) != 4)
@@ -233,6 +285,7 @@ bool parse(int argc, char** argv, Options& o) {
     else if (a == "-h" || a == "--help") {
       std::puts("biped_sim [--robot biped|humanoid] [--controller rd|fd|dmc] [--duration S] [--out DIR] [--no-disturbances] [--quick]\n"
                 "          [--ground-truth] [--world-reference] [--record FILE]\n"
+                "          [--walk] [--walk-speed V] [--yaw-rate W]\n"
                 "          [--drop-height M] [--body-gains KP_LIN,KD_LIN,KP_ANG,KD_ANG] [--floor-friction MU]");
       std::exit(0);
     } else {
@@ -320,6 +373,51 @@ int run(const Options& opt) {
     return 2;
   }
   ctrl->setBodyGains(bodyGains(opt.body_gains));
+  ctrl->setSwingGains(bodyGains(opt.swing_gains));
+  ctrl->setLevel2Weights(opt.wrench_weight, opt.loop_force_weight);
+
+  // Locomotion (--walk): the planner (gait schedule, footholds, centroidal MPC at 100 Hz, swing
+  // trajectories) gives each tick's contact mode, body and swing-foot references and the contact
+  // wrenches f^mpc; its single rigid body, nominal footholds, sole size and CoM height come from
+  // the model at the start pose.
+  static locomotion::LocomotionPlanner<10> planner;
+  locomotion::LocomotionMeasurement lm;
+  locomotion::LocomotionCommand lcmd;
+  locomotion::PlannerReferences lrefs;
+  const std::vector<WalkSegment> segments = walkSegments(opt);
+  std::vector<double> mpc_us;
+  std::array<long, 4> phase_ticks{};
+  std::vector<Scalar> seg_speed_sum(segments.size(), 0.0);
+  std::vector<long> seg_speed_n(segments.size(), 0);
+  Scalar max_foot_err = 0;
+  double swing_res2 = 0, swing_des2 = 0;
+  long mpc_not_ok = 0;
+  if (opt.walk) {
+    planner.mpc.model = locomotion::srbModelFromTree(model, data, q0, 0);  // data: kinematics of q0
+    locomotion::measureLocomotion<D>(data, params, v0, lm);
+    const Scalar ground = 0.5 * (lm.sole[0].z() + lm.sole[1].z());
+    const Vector3 c0 = lm.p + lm.R * planner.mpc.model.com_in_body;
+    const Matrix3 Ryaw = rotZ(yawOf(lm.R));
+    for (int sd = 0; sd < 2; ++sd)
+      planner.footstep.nominal_offset[sd] = Vector3(0, (Ryaw.transpose() * (lm.sole[sd] - c0)).y(), 0);
+    planner.footstep.ground_height = ground;
+    Scalar half_l = 0, half_w = 0;
+    for (int i = 0; i < D::Contacts::nvert[0]; ++i) {
+      half_l = std::max(half_l, std::abs(params.vertices[0][std::size_t(i)].x()));
+      half_w = std::max(half_w, std::abs(params.vertices[0][std::size_t(i)].y()));
+    }
+    planner.mpc.settings.half_length = half_l;
+    planner.mpc.settings.half_width = half_w;
+    planner.mpc.settings.friction = params.friction[0];
+    lcmd.height = c0.z() - ground + opt.walk_height_offset;
+    planner.swing_settings.lift_height = opt.lift_height;
+    if (opt.walk_timing[0] > 0) planner.schedule.settings.walk = {opt.walk_timing[0], opt.walk_timing[1]};
+    planner.reset(lm);
+    mpc_us.reserve(std::size_t(sched.end / (planner.settings.mpc_every * robot.period())) * 2 + 16);
+    std::printf("locomotion: SRB mass %.1f kg, CoM height %.3f m, feet at y = %+.3f / %+.3f m, sole %.3f x %.3f m\n",
+                planner.mpc.model.mass, lcmd.height, planner.footstep.nominal_offset[0].y(),
+                planner.footstep.nominal_offset[1].y(), 2 * half_l, 2 * half_w);
+  }
 
   hardware::SafetySupervisor<NA> safety(hardware::safetyConfig(model, 2.0));
   const Vec<NA> effort = robot.effortLimits();
@@ -425,17 +523,41 @@ int run(const Options& opt) {
     fadedSine(t, sched.squat_begin, sched.squat_end, sched.amplitude, sched.frequency, z, dz, ddz);
     auto& body_ref = ref.frame[R::pelvis_frame];
     bool anchored = false;
-    if (!opt.world_reference) {
+    std::size_t seg = 0;
+    if (opt.walk) {
+      while (seg + 1 < segments.size() && t >= segments[seg].t_end) ++seg;
+      lcmd.velocity = Vector3(segments[seg].speed, 0, 0);
+      lcmd.yaw_rate = segments[seg].yaw_rate;
+      forwardKinematics(model, data, q);
+      locomotion::measureLocomotion<D>(data, params, v, lm);
+      // touchdown check (gait.hpp), --contact-height H: a sole within H of the ground counts as in
+      // contact (a kinematic contact estimate from the controller's state); default off
+      for (int sd = 0; sd < 2; ++sd) lm.contact[sd] = lm.sole[sd].z() - planner.footstep.ground_height < opt.contact_height;
+      lm.contact_valid = opt.contact_height > 0;
+      const auto c0 = std::chrono::steady_clock::now();
+      const locomotion::PlannerStatus ps = planner.update(dt, lcmd, lm, lrefs);
+      const auto c1 = std::chrono::steady_clock::now();
+      if (ps.solved_this_tick) {
+        mpc_us.push_back(std::chrono::duration<double, std::micro>(c1 - c0).count());
+        if (ps.mpc != locomotion::MpcStatus::Optimal) ++mpc_not_ok;
+      }
+      locomotion::writeReferences<D>(lrefs, R::pelvis_frame, ref);
+      ++phase_ticks[std::size_t(ref.mode)];
+      for (int sd = 0; sd < 2; ++sd)  // swing tracking on the controller's state (last tick's motion)
+        if (!wbc::inContact(lrefs.phase, sd)) max_foot_err = std::max(max_foot_err, (lrefs.foot[sd].p - lm.sole[sd]).norm());
+    } else if (!opt.world_reference) {
       forwardKinematics(model, data, q);
       anchored = anchor.apply(data, params, body_ref);
     }
-    if (!anchored) {
-      body_ref.R = Matrix3::Identity();
-      body_ref.p = p0;
+    if (!opt.walk) {
+      if (!anchored) {
+        body_ref.R = Matrix3::Identity();
+        body_ref.p = p0;
+      }
+      body_ref.p += Vector3(0, y, z);
+      body_ref.twist << 0, 0, 0, 0, dy, dz;
+      body_ref.accel << 0, 0, 0, 0, ddy, ddz;
     }
-    body_ref.p += Vector3(0, y, z);
-    body_ref.twist << 0, 0, 0, 0, dy, dz;
-    body_ref.accel << 0, 0, 0, 0, ddy, ddz;
 
     float us = 0;
     if (!safety.engaged()) {
@@ -452,6 +574,24 @@ int run(const Options& opt) {
         consecutive_failures = 0;
       }
       if (out.fallback) ++fallback_ticks;
+      if (opt.walk && !out.fallback) {
+        // Swing task residual: the swing sole's acceleration J v̇ + J̇ v of the solution against the
+        // task's desired acceleration a* (eq. 18's PD law with the swing gains), linear part.
+        for (int sd = 0; sd < 2; ++sd) {
+          if (wbc::inContact(lrefs.phase, sd)) continue;
+          const int f = D::Contacts::frame[std::size_t(sd)], b = D::Frames::body[std::size_t(f)];
+          const SE3& Xf = params.frame_placement[std::size_t(f)];
+          computeJointJacobians(model, data, q);
+          computeBiasAccelerations(model, data, q, v);
+          Mat<6, NV> Jf;
+          getFrameJacobian(model, data, b, Xf, ReferenceFrame::LocalWorldAligned, Jf);
+          const Motion a_qp = Jf * out.vdot + frameBiasAcceleration(model, data, b, Xf, ReferenceFrame::LocalWorldAligned);
+          const Motion tw = Jf * v;
+          const Motion a_des = wbc::pdAcceleration(data.oMi[std::size_t(b)] * Xf, tw, ref.frame[std::size_t(f)], bodyGains(opt.swing_gains));
+          swing_res2 += (a_qp.tail<3>() - a_des.tail<3>()).squaredNorm();
+          swing_des2 += a_des.tail<3>().squaredNorm();
+        }
+      }
       if (ctrl->minContactCoefficient() < -1e-6) ++negative_lambda_ticks;
       min_lambda = std::min(min_lambda, ctrl->minContactCoefficient());
       if (out.limit_exceeded) ++wbc_limit_ticks;
@@ -522,6 +662,21 @@ int run(const Options& opt) {
     row.qp_iterations = out.qp_iterations;
     row.safe_mode = safety.engaged() ? 1 : 0;
     row.event = next_event > 0 && k == event_tick[next_event - 1] ? int(next_event) : 0;
+    row.mode = ref.mode;
+    row.v_cmd = opt.walk ? float(planner.filteredVelocity().x()) : 0.0f;
+    for (int sd = 0; sd < 2; ++sd)
+      for (int i = 0; i < 3; ++i) {
+        row.sole[sd][i] = float(lm.sole[sd][i]);
+        row.sole_ref[sd][i] = float(ref.frame[std::size_t(D::Contacts::frame[std::size_t(sd)])].p[i]);
+      }
+    if (opt.walk) {
+      // mean forward speed (along the heading) over the second half of each command segment
+      const Scalar t0 = seg == 0 ? 0 : segments[seg - 1].t_end;
+      if (t >= 0.5 * (t0 + segments[seg].t_end)) {
+        seg_speed_sum[seg] += vel.x() * std::cos(yaw) + vel.y() * std::sin(yaw);
+        ++seg_speed_n[seg];
+      }
+    }
     log.push_back(row);
 
     max_pitch = std::max(max_pitch, std::abs(pitch));
@@ -583,6 +738,29 @@ int run(const Options& opt) {
   std::printf("controller tick        median %.0f us, p99 %.0f us, max %.0f us over %zu ticks "
               "(wall clock, std::chrono::steady_clock, shared machine)\n",
               med, p99, mx, tick_us.size());
+  if (opt.walk) {
+    std::printf("locomotion             ticks DS %ld, LS %ld, RS %ld, NS %ld; max swing-foot error %.1f mm\n", phase_ticks[0],
+                phase_ticks[1], phase_ticks[2], phase_ticks[3], 1e3 * max_foot_err);
+    std::printf("swing task             RMS |p̈_solution - p̈*| %.2f m/s², RMS |p̈*| %.2f m/s² (linear, over the swing ticks)\n",
+                std::sqrt(swing_res2 / double(std::max<long>(1, phase_ticks[1] + phase_ticks[2]))),
+                std::sqrt(swing_des2 / double(std::max<long>(1, phase_ticks[1] + phase_ticks[2]))));
+    std::printf("MPC (N = 10, 100 Hz)   %zu solves, %ld not optimal; planner tick with a solve: median %.0f us, max %.0f us\n",
+                mpc_us.size(), mpc_not_ok, percentile(mpc_us, 0.5),
+                mpc_us.empty() ? 0.0 : *std::max_element(mpc_us.begin(), mpc_us.end()));
+    for (std::size_t i = 0; i < segments.size(); ++i)
+      std::printf("segment %zu  %5.1f-%5.1f s  command %.2f m/s  mean forward speed (2nd half) %.3f m/s\n", i,
+                  i == 0 ? 0.0 : segments[i - 1].t_end, segments[i].t_end, segments[i].speed,
+                  seg_speed_n[i] ? seg_speed_sum[i] / Scalar(seg_speed_n[i]) : 0.0);
+  }
+  // --walk: the mean forward speed of each segment's second half within 30 % of its command (0.1
+  // m/s of standing still); exit code 3 otherwise.
+  bool speed_ok = true;
+  for (std::size_t i = 0; opt.walk && !fell && i < segments.size(); ++i) {
+    if (seg_speed_n[i] == 0) continue;
+    const Scalar v_mean = seg_speed_sum[i] / Scalar(seg_speed_n[i]), c = segments[i].speed;
+    if (std::abs(v_mean - c) > std::max(0.3 * c, Scalar(0.1))) speed_ok = false;
+  }
+  if (!speed_ok) std::printf("speed tracking         FAILED: a segment's mean speed is off its command by more than 30 %%\n");
   for (EventKind kind : {EventKind::Sagittal, EventKind::Coronal, EventKind::Drop}) {
     int n = 0;
     Scalar sp = 0, mp = 0, sv = 0, mv = 0, my = 0, J = 0;
@@ -613,7 +791,7 @@ int run(const Options& opt) {
           std::fprintf(f, ",%s_%s", pre, model.names[std::size_t(hardware::actuated_body<Tree>[std::size_t(i)])]);
       for (int k = 0; k < Map::NS; ++k)
         std::fprintf(f, ",tau_serial_%s", model.names[std::size_t(Tree::bodyOfV(Map::serial_v[std::size_t(k)]))]);
-      std::fprintf(f, ",tick_us,vmax_act,l_foot_x,l_foot_y,l_foot_z,r_foot_x,r_foot_y,r_foot_z,l_fx,l_fy,l_fz,r_fx,r_fy,r_fz,min_lambda_c,status,qp_status,fallback,motor_limit_exceeded,qp_iterations,safe_mode,event\n");
+      std::fprintf(f, ",tick_us,vmax_act,l_foot_x,l_foot_y,l_foot_z,r_foot_x,r_foot_y,r_foot_z,l_fx,l_fy,l_fz,r_fx,r_fy,r_fz,min_lambda_c,status,qp_status,fallback,motor_limit_exceeded,qp_iterations,safe_mode,event,mode,v_cmd,l_sole_x,l_sole_y,l_sole_z,r_sole_x,r_sole_y,r_sole_z,l_sole_ref_x,l_sole_ref_y,l_sole_ref_z,r_sole_ref_x,r_sole_ref_y,r_sole_ref_z\n");
       for (const LogRow& w : log) {
         std::fprintf(f, "%.4f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g", w.t, w.p[0], w.p[1], w.p[2],
                      w.p_ref[0], w.p_ref[1], w.p_ref[2], w.roll, w.pitch, w.yaw, w.vel[0], w.vel[1], w.vel[2]);
@@ -626,8 +804,12 @@ int run(const Options& opt) {
         for (int sd = 0; sd < 2; ++sd)
           for (int i = 0; i < 3; ++i) std::fprintf(f, ",%.5g", w.force[sd][i]);
         std::fprintf(f, ",%.5g", w.min_lambda_c);
-        std::fprintf(f, ",%d,%d,%d,%d,%d,%d,%d\n", w.status, w.qp_status, w.fallback, w.motor_limit_exceeded,
-                     w.qp_iterations, w.safe_mode, w.event);
+        std::fprintf(f, ",%d,%d,%d,%d,%d,%d,%d,%d,%.4f", w.status, w.qp_status, w.fallback, w.motor_limit_exceeded,
+                     w.qp_iterations, w.safe_mode, w.event, w.mode, w.v_cmd);
+        for (const auto* a : {&w.sole, &w.sole_ref})
+          for (int sd = 0; sd < 2; ++sd)
+            for (int i = 0; i < 3; ++i) std::fprintf(f, ",%.6g", (*a)[sd][i]);
+        std::fprintf(f, "\n");
       }
       std::fclose(f);
     }
@@ -667,7 +849,7 @@ int run(const Options& opt) {
     }
     std::printf("logs: %s_{log,events,summary}.csv, %s/limits.csv\n", base.c_str(), opt.out_dir.c_str());
   }
-  return fell ? 1 : 0;
+  return fell ? 1 : (speed_ok ? 0 : 3);
 }
 
 }  // namespace

@@ -1,8 +1,12 @@
 #pragma once
 /// @file sim_controllers.hpp
 /// A small run-time interface over the controllers wbc::Wbc<D, F, Stack> for the simulation
-/// example (factories in sim_controllers.cpp; the controllers are compiled once, in
-/// spwbc_reference_controllers). A virtual interface is fine here (example code; not in include/).
+/// example. The factories are defined where the controllers are compiled, once, in
+/// spwbc_reference_controllers (reference_controllers.cpp), so the simulation never instantiates a
+/// controller class (not even through an extern declaration). A virtual interface is fine here
+/// (example code; not in include/).
+#include <spwbc/robots/biped_wbc.hpp>
+#include <spwbc/robots/humanoid_wbc.hpp>
 #include <spwbc/wbc/controller.hpp>
 
 #include <memory>
@@ -18,6 +22,10 @@ class SimController {
   virtual const char* name() const = 0;
   /// Gains of the body task (eq. 18) and of the open-contact (swing) task.
   virtual void setBodyGains(const wbc::PdGains& g) = 0;
+  virtual void setSwingGains(const wbc::PdGains& g) = 0;
+  /// Weights of the contact-wrench task (eq. 19) and of the loop-force minimisation within their
+  /// level (negative: unchanged).
+  virtual void setLevel2Weights(Scalar wrench, Scalar loop_force) = 0;
   /// One controller tick (wbc::Wbc::tick).
   virtual wbc::WbcStatus tick(const Vec<D::Tree::NQ>& q, const Vec<D::Tree::NV>& v, const Refs& ref, Output& out) = 0;
   /// Smallest friction-pyramid coefficient λ_c of the last tick's solution (≥ 0 by the QP's
@@ -39,6 +47,12 @@ class SimControllerOf final : public SimController<typename Ctrl::Description> {
   void setBodyGains(const wbc::PdGains& g) override {
     std::apply([&](auto&... t) { (setGains(t, g), ...); }, wbc_->tasks());
   }
+  void setSwingGains(const wbc::PdGains& g) override {
+    std::apply([&](auto&... t) { (setSwing(t, g), ...); }, wbc_->tasks());
+  }
+  void setLevel2Weights(Scalar wrench, Scalar loop_force) override {
+    std::apply([&](auto&... t) { (setWeight(t, wrench, loop_force), ...); }, wbc_->tasks());
+  }
   wbc::WbcStatus tick(const Vec<D::Tree::NQ>& q, const Vec<D::Tree::NV>& v, const typename Ctrl::Refs& ref,
                       typename Ctrl::Output& out) override {
     last_mode_ = ref.mode;
@@ -57,10 +71,41 @@ class SimControllerOf final : public SimController<typename Ctrl::Description> {
   static void setGains(T& t, const wbc::PdGains& g) {
     if constexpr (requires { T::frame; }) t.gains = g;  // the body task(s)
   }
+  template <class T>
+  static void setSwing(T& t, const wbc::PdGains& g) {
+    if constexpr (std::is_same_v<T, wbc::OpenContactTracking>) t.gains = g;
+  }
+  template <class T>
+  static void setWeight(T& t, Scalar wrench, Scalar loop_force) {
+    if constexpr (std::is_same_v<T, wbc::ContactWrenchTracking>) {
+      if (wrench >= 0) t.weight = wrench;
+    } else if constexpr (std::is_same_v<T, wbc::LoopForceMinimisation>) {
+      if (loop_force >= 0) t.weight = loop_force;
+    }
+  }
   const char* name_;
   std::unique_ptr<Ctrl> wbc_;
   int last_mode_ = 0;
 };
 }  // namespace detail
+
+/// The six (robot, formulation) controllers behind the interface, defined in the reference
+/// controllers' translation units (examples/reference_controllers/reference_controllers.cpp), where
+/// the controller classes are instantiated: a user of the interface never instantiates one.
+using BipedD = robots::BipedDescription;
+std::unique_ptr<SimController<BipedD>> makebipedRD(const Model<BipedD::Tree>&, const LoopModel<BipedD::Loops>&,
+                                                   const wbc::RobotParameters<BipedD>&);
+std::unique_ptr<SimController<BipedD>> makebipedFD(const Model<BipedD::Tree>&, const LoopModel<BipedD::Loops>&,
+                                                   const wbc::RobotParameters<BipedD>&);
+std::unique_ptr<SimController<BipedD>> makebipedDMC(const Model<BipedD::Tree>&, const LoopModel<BipedD::Loops>&,
+                                                    const wbc::RobotParameters<BipedD>&);
+
+using HumanoidD = robots::HumanoidDescription;
+std::unique_ptr<SimController<HumanoidD>> makehumanoidRD(const Model<HumanoidD::Tree>&, const LoopModel<HumanoidD::Loops>&,
+                                                         const wbc::RobotParameters<HumanoidD>&);
+std::unique_ptr<SimController<HumanoidD>> makehumanoidFD(const Model<HumanoidD::Tree>&, const LoopModel<HumanoidD::Loops>&,
+                                                         const wbc::RobotParameters<HumanoidD>&);
+std::unique_ptr<SimController<HumanoidD>> makehumanoidDMC(const Model<HumanoidD::Tree>&, const LoopModel<HumanoidD::Loops>&,
+                                                          const wbc::RobotParameters<HumanoidD>&);
 
 }  // namespace spwbc::sim

@@ -6,7 +6,7 @@
 #include <spwbc/robots/biped_stance.hpp>
 #include <spwbc/robots/biped_wbc.hpp>
 #include <spwbc/robots/humanoid_wbc.hpp>
-#include <reference_controllers.hpp>  // the six controllers: extern templates
+#include <reference_estimator.hpp>  // the two-foot base estimator: extern template
 
 #include <cstring>
 #include <memory>
@@ -61,22 +61,6 @@ struct humanoidRobot {
     return robots::humanoidStandingConfiguration(m, l, data, ld, q).ok();
   }
 };
-
-using BipedD = bipedRobot::Description;
-std::unique_ptr<SimController<BipedD>> makebipedRD(const Model<BipedD::Tree>&, const LoopModel<BipedD::Loops>&,
-                                                   const wbc::RobotParameters<BipedD>&);
-std::unique_ptr<SimController<BipedD>> makebipedFD(const Model<BipedD::Tree>&, const LoopModel<BipedD::Loops>&,
-                                                   const wbc::RobotParameters<BipedD>&);
-std::unique_ptr<SimController<BipedD>> makebipedDMC(const Model<BipedD::Tree>&, const LoopModel<BipedD::Loops>&,
-                                                    const wbc::RobotParameters<BipedD>&);
-
-using HumanoidD = humanoidRobot::Description;
-std::unique_ptr<SimController<HumanoidD>> makehumanoidRD(const Model<HumanoidD::Tree>&, const LoopModel<HumanoidD::Loops>&,
-                                                         const wbc::RobotParameters<HumanoidD>&);
-std::unique_ptr<SimController<HumanoidD>> makehumanoidFD(const Model<HumanoidD::Tree>&, const LoopModel<HumanoidD::Loops>&,
-                                                         const wbc::RobotParameters<HumanoidD>&);
-std::unique_ptr<SimController<HumanoidD>> makehumanoidDMC(const Model<HumanoidD::Tree>&, const LoopModel<HumanoidD::Loops>&,
-                                                          const wbc::RobotParameters<HumanoidD>&);
 
 }  // namespace spwbc::sim
 

@@ -59,13 +59,8 @@ inline void srbStep(const locomotion::SrbModel& m, SrbState& x, const SrbContact
   x.v += h / 6 * (v1 + 2 * v2 + 2 * v3 + v4);
 }
 
-/// The WBC's inputs (wbc::WbcReferences has the same members).
-struct PlannerRefs {
-  wbc::ContactPhase phase = wbc::ContactPhase::DS;
-  wbc::FrameReference body;
-  wbc::FrameReference foot[2];
-  Force wrench[2] = {Force::Zero(), Force::Zero()};
-};
+/// The WBC's inputs of one tick.
+using PlannerRefs = locomotion::PlannerReferences;
 
 /// Closed loop: the planner at 1 kHz on the nonlinear SRB; stance feet stay where they landed
 /// (the swing target at touchdown), swing feet follow their reference exactly (an ideal WBC).

@@ -2,18 +2,9 @@
 // -fno-rtti -Wall -Wextra -Werror -Wpedantic -Wshadow), in its one strict translation unit.
 #include "spwbc/locomotion/planner.hpp"
 
-namespace {
-struct Refs {
-  spwbc::wbc::ContactPhase phase = spwbc::wbc::ContactPhase::DS;
-  spwbc::wbc::FrameReference body;
-  spwbc::wbc::FrameReference foot[2];
-  spwbc::Force wrench[2] = {spwbc::Force::Zero(), spwbc::Force::Zero()};
-};
-}  // namespace
-
 int spwbc_strict_locomotion_marker() {
   static spwbc::locomotion::LocomotionPlanner<10> planner;
-  static Refs refs;
+  static spwbc::locomotion::PlannerReferences refs;
   const spwbc::locomotion::LocomotionMeasurement m;
   planner.reset(m);
   const auto st = planner.update(1e-3, spwbc::locomotion::LocomotionCommand{}, m, refs);

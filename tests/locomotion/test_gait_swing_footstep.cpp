@@ -37,6 +37,18 @@ std::string runPhases(GaitSchedule& gs, GaitType g, Scalar t, std::vector<int>* 
   }
   return seq;
 }
+/// Ticks (of `ticks` ahead, per foot) where predictContact (L4) at the start disagrees with what a
+/// copy of the schedule then does under a constant walk command.
+int predictionMismatches(const GaitSchedule& gs, int ticks) {
+  GaitSchedule probe = gs;
+  int mismatches = 0;
+  for (int i = 1; i <= ticks; ++i) {
+    const bool pl = gs.predictContact(0, i * kDt), pr = gs.predictContact(1, i * kDt);
+    probe.update(kDt, GaitType::Walk);
+    mismatches += (pl != probe.inContact(0)) + (pr != probe.inContact(1));
+  }
+  return mismatches;
+}
 }  // namespace
 
 TEST(Gait, TimingTable) {
@@ -55,14 +67,26 @@ TEST(Gait, WalkPhaseSequenceAndDurations) {
   gs.reset();
   std::vector<int> d;
   const std::string seq = runPhases(gs, GaitType::Walk, 2.0, &d);
-  // from Stand: DS 0.1 s, then the right foot lifts first (LS)
+  // from Stand: the start double support (0.3 s) and the timeline's DS (0.1 s), then the right
+  // foot lifts first (LS)
   EXPECT_EQ(seq.substr(0, 24), "DS LS DS RS DS LS DS RS ");
   ASSERT_GE(d.size(), 6u);
-  // DS 100 ms, LS 300 ms, DS 100 ms, RS 300 ms (the first DS includes the Stand tick)
+  // DS 400 ms, then LS 300 ms, DS 100 ms, RS 300 ms, DS 100 ms (the first DS includes the Stand tick)
+  EXPECT_NEAR(d[0], 400, 1);
   EXPECT_NEAR(d[1], 300, 1);
   EXPECT_NEAR(d[2], 100, 1);
   EXPECT_NEAR(d[3], 300, 1);
   EXPECT_NEAR(d[4], 100, 1);
+}
+
+// The prediction (L4) through the start double support of a gait started from Stand.
+TEST(Gait, PredictionThroughTheStartDoubleSupport) {
+  GaitSchedule gs;
+  gs.reset();
+  gs.update(kDt, GaitType::Walk);
+  EXPECT_LT(gs.cycleTime(), 0.0);
+  EXPECT_NEAR(gs.timeLeft(1), 0.4 - kDt, 1e-9);  // right lift-off after 0.3 + 0.1 s
+  EXPECT_LE(predictionMismatches(gs, 1200), 6);  // at most one tick of rounding at each of the 6 events in 1.2 s
 }
 
 TEST(Gait, RunHasFlightPhases) {
@@ -85,14 +109,7 @@ TEST(Gait, SwingPhaseAndTimeToTouchdown) {
   EXPECT_NEAR(gs.timeToTouchdown(1), 0.15, 2e-3);
   EXPECT_NEAR(gs.timeToTouchdown(0), 0.25 + 0.3, 2e-3);  // lift-off at 0.5, swing 0.3
   // prediction (L4) agrees with what the schedule then does
-  GaitSchedule probe = gs;
-  int mismatches = 0;
-  for (int i = 1; i <= 600; ++i) {
-    const bool pl = gs.predictContact(0, i * kDt), pr = gs.predictContact(1, i * kDt);
-    probe.update(kDt, GaitType::Walk);
-    mismatches += (pl != probe.inContact(0)) + (pr != probe.inContact(1));
-  }
-  EXPECT_LE(mismatches, 4);  // at most one tick of rounding at each of the 4 events
+  EXPECT_LE(predictionMismatches(gs, 600), 4);  // at most one tick of rounding at each of the 4 events
 }
 
 TEST(Gait, TransitionsAtCycleBoundary) {

@@ -66,6 +66,9 @@ struct GaitSettings {
   Scalar min_swing = 0.15;          ///< shortest planned swing [s] (after a gait change)
   Scalar early_touchdown_phase = 0.6;  ///< a measured contact ends the swing once s >= this
   Scalar max_swing_extension = 0.08;   ///< late touchdown: swing extended at most this long [s]
+  /// Gait start from Stand: both feet stay in stance this long before the gait's timeline (L1)
+  /// begins, so that the CoM can move over the first stance foot before the first lift-off [s].
+  Scalar start_double_support = 0.3;
 
   GaitTiming timing(GaitType g) const {
     switch (g) {
@@ -135,7 +138,7 @@ class GaitSchedule {
     gait_ = GaitType::Stand;
     t_ = 0.0;
     for (auto& f : foot_) f = FootSchedule{};
-    if (g != GaitType::Stand) startGait(g);
+    if (g != GaitType::Stand) startGait(g, false);
   }
 
   /// Advances the schedule by dt. `requested` is the commanded gait (taken at the next cycle
@@ -145,7 +148,7 @@ class GaitSchedule {
     if (!(dt > 0.0) || !std::isfinite(dt)) dt = 0.0;  // bad dt: the schedule holds still
     requested_ = requested;
     if (gait_ == GaitType::Stand && requested != GaitType::Stand && foot_[0].contact && foot_[1].contact) {
-      startGait(requested);
+      startGait(requested, true);
     }
     t_ += dt;
     for (auto& f : foot_) f.elapsed += dt;
@@ -180,7 +183,8 @@ class GaitSchedule {
   GaitType gait() const { return gait_; }
   GaitType requested() const { return requested_; }
   GaitTiming timing() const { return settings.timing(gait_); }
-  /// Time since the last cycle boundary (left touchdown) [s].
+  /// Time since the last cycle boundary (left touchdown) [s]; negative during the start double
+  /// support of a gait started from Stand (the timeline begins at 0).
   Scalar cycleTime() const { return t_; }
   const FootSchedule& foot(int side) const { return foot_[std::size_t(side)]; }
   bool inContact(int side) const { return foot_[std::size_t(side)].contact; }
@@ -233,6 +237,7 @@ class GaitSchedule {
   /// Time to the scheduled lift-off of foot `side` at cycle time t (0 if it should be swinging).
   Scalar scheduledLiftoff(int side, Scalar t) const {
     if (gait_ == GaitType::Stand) return std::numeric_limits<Scalar>::infinity();
+    if (t < 0.0) return -t + scheduledLiftoff(side, 0.0);  // start double support
     const GaitTiming g = timing();
     const Scalar local = wrap(t - offset(side, g), g.period);
     return local < g.stance ? g.stance - local : 0.0;
@@ -262,6 +267,10 @@ class GaitSchedule {
       if (tau < sw_end + stanceDuration(side, t_ + sw_end)) return true;
     }
     const GaitTiming g = timing();  // beyond the next phase: the timeline (L1)
+    if (t_ + tau < 0.0) {  // still in the start double support
+      td = 0.0;
+      return true;
+    }
     const Scalar local = wrap(t_ + tau - offset(side, g), g.period);
     const bool stance = local < g.stance;
     td = stance ? tau - local : tau - local + g.period;
@@ -276,9 +285,11 @@ class GaitSchedule {
     const Scalar d = g.period - local;
     return d > settings.min_swing ? d : settings.min_swing;
   }
-  void startGait(GaitType g) {
+  /// From Stand (`from_stand`) the timeline starts after the start double support; reset(g)
+  /// starts it at once.
+  void startGait(GaitType g, bool from_stand) {
     gait_ = g;
-    t_ = 0.0;
+    t_ = from_stand && settings.start_double_support > 0.0 ? -settings.start_double_support : 0.0;
     replanStances();
   }
   /// Stance feet take their lift-off from the (new) timeline; swing feet keep their touchdown.

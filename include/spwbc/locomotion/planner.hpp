@@ -13,6 +13,7 @@
 #include "spwbc/locomotion/footstep.hpp"
 #include "spwbc/locomotion/gait.hpp"
 #include "spwbc/locomotion/swing.hpp"
+#include "spwbc/locomotion/wbc_interface.hpp"
 
 namespace spwbc::locomotion {
 
@@ -82,7 +83,9 @@ class LocomotionPlanner {
     status_ = PlannerStatus{};
   }
 
-  /// One control tick of dt seconds: fills `out` (phase, body, swing feet, wrenches).
+  /// One control tick of dt seconds: fills `out` (phase, body, swing feet, wrenches): a
+  /// PlannerReferences (wbc_interface.hpp: writeReferences passes it on to the WBC) or any struct
+  /// with those four members.
   template <class References>
   PlannerStatus update(Scalar dt, const LocomotionCommand& cmd, const LocomotionMeasurement& m, References& out) {
     status_.solved_this_tick = false;

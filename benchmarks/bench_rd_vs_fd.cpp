@@ -35,7 +35,8 @@
 #include "spwbc/robots/biped_stance.hpp"
 #include "percentile.hpp"
 #include "state_record.hpp"
-#include "sim_robots.hpp"  // the six controllers: extern templates, compiled in examples/reference_controllers
+#include "reference_controllers.hpp"  // the six controllers: extern templates, compiled in examples/reference_controllers
+#include "sim_robots.hpp"             // the example's robot table
 #include "spwbc/wbc/hold_references.hpp"
 
 using namespace spwbc;

@@ -29,6 +29,10 @@ if(SPWBC_BUILD_TESTS)
     set_tests_properties(biped_sim_quick_${_ctrl} PROPERTIES LABELS mujoco TIMEOUT 300)
     add_test(NAME humanoid_sim_quick_${_ctrl} COMMAND biped_sim --robot humanoid --quick --controller ${_ctrl})
     set_tests_properties(humanoid_sim_quick_${_ctrl} PROPERTIES LABELS mujoco TIMEOUT 300)
+    # Compute delay (docs/simulation.md): the quick scenario with commands reaching the drives
+    # after 4 x the measured tick time; exit code 0 = stayed up.
+    add_test(NAME biped_sim_delay_${_ctrl} COMMAND biped_sim --quick --compute-delay 4 --controller ${_ctrl})
+    set_tests_properties(biped_sim_delay_${_ctrl} PROPERTIES LABELS mujoco TIMEOUT 300)
     # Walking (docs/locomotion.md): 0.5 m/s for 3.5 s on the state estimator; exit code 0 = stayed
     # up and the mean forward speed of the second half is within 30 % of the command. FD-WBC and
     # DMC only: RD-WBC falls at the first step (docs/locomotion.md, "In MuJoCo").

@@ -79,6 +79,7 @@ struct Options {
   Scalar loop_force_weight = -1;  // weight of the loop-force minimisation (< 0: the task's default)
   Scalar lift_height = 0.04;      // [m] swing apex (h of S2; the library's default is 0.08)
   Scalar walk_timing[2] = {-1, -1};  // walk gait period, stance [s] (< 0: GaitSettings' default)
+  Scalar compute_delay = 0;       // > 0: each tick's command takes effect after its measured tick time × this factor
   Scalar contact_height = 0;      // [m] > 0: a swing sole lower than this counts as touched down (0: schedule only)
 };
 
@@ -272,6 +273,7 @@ bool parse(int argc, char** argv, Options& o) {
     } else if (a == "--walk-height") o.walk_height_offset = std::atof(next("metres"));
     else if (a == "--contact-height") o.contact_height = std::atof(next("metres"));
     else if (a == "--lift-height") o.lift_height = std::atof(next("metres"));
+    else if (a == "--compute-delay") o.compute_delay = std::atof(next("factor"));
     else if (a == "--walk-timing") {
       if (std::sscanf(next("PERIOD,STANCE"), "%lf,%lf", &o.walk_timing[0], &o.walk_timing[1]) != 2) return false;
     }
@@ -461,7 +463,10 @@ int run(const Options& opt) {
   Vec<NQ> q = q0;
   Vec<NV> v = v0;
   wbc::WbcOutput<D> out;
-  hardware::JointCommandT<NA> cmd;
+  hardware::JointCommandT<NA> cmd, pending;
+  double max_delay_us = 0, sum_delay_us = 0;
+  Scalar pending_at = -1, busy_until = -1;  // --compute-delay: when the pending command takes effect, the controller is free
+  long skipped_ticks = 0;
   std::size_t next_event = 0;
   long negative_lambda_ticks = 0;
   Scalar min_lambda = 0;
@@ -560,7 +565,10 @@ int run(const Options& opt) {
     }
 
     float us = 0;
-    if (!safety.engaged()) {
+    const bool busy = opt.compute_delay > 0 && t + 1e-12 < busy_until;
+    if (busy) ++skipped_ticks;
+    const bool computed = !safety.engaged() && !busy;
+    if (computed) {
       recorder.write(q, v, ref);
       const auto c0 = std::chrono::steady_clock::now();
       const wbc::WbcStatus st = ctrl->tick(q, v, ref, out);
@@ -606,7 +614,27 @@ int run(const Options& opt) {
       }
     }
     if (safety.engaged() && t_safe < 0) t_safe = t;
-    robot.write(safety.filter(cmd));
+    // Compute delay (--compute-delay F): a tick's command reaches the drives F × (its controller
+    // time) after its reading, at the first substep after that; the previous command drives until
+    // then. A tick still computing at the next period's reading makes the loop skip that period's
+    // controller tick (the tick after it reads the newest state), as a loop on a slower computer.
+    // Tick times are capped at 2 ms before scaling (host preemptions are not compute time).
+    const hardware::JointCommandT<NA> filtered = safety.filter(cmd);
+    const bool delayed = opt.compute_delay > 0 && !safety.engaged();
+    if (delayed && pending_at >= 0 && pending_at <= t + 1e-12) {  // due at this period's start
+      robot.write(pending);
+      pending_at = -1;
+    }
+    if (delayed && computed) {
+      // the host's preemptions (the first tick, the shared machine's neighbours) are not compute
+      // time of the emulated computer: tick times are capped at 2 ms before scaling
+      const Scalar d = opt.compute_delay * std::min(Scalar(us), Scalar(2000)) * 1e-6;
+      pending = filtered;
+      pending_at = busy_until = t + d;
+      max_delay_us = std::max(max_delay_us, d * 1e6);
+      sum_delay_us += d * 1e6;
+    }
+    if (!delayed) robot.write(filtered);
 
     if (next_event < sched.events.size() && k == event_tick[next_event]) {
       const Event& e = sched.events[next_event];
@@ -619,7 +647,19 @@ int run(const Options& opt) {
       events.push_back(er);
       ++next_event;
     }
-    robot.step();
+    if (delayed) {
+      const Scalar h = dt / robot.substeps();
+      for (int j = 0; j < robot.substeps(); ++j) {
+        if (pending_at >= 0 && t + j * h + 1e-12 >= pending_at) {
+          robot.write(pending);
+          pending_at = -1;
+        }
+        robot.substep();
+      }
+      robot.refreshReading();
+    } else {
+      robot.step();
+    }
 
     // Log the state after the step (true state: ground truth of the backend).
     const hardware::RobotReadingT<NA>& s = robot.read();
@@ -738,6 +778,10 @@ int run(const Options& opt) {
   std::printf("controller tick        median %.0f us, p99 %.0f us, max %.0f us over %zu ticks "
               "(wall clock, std::chrono::steady_clock, shared machine)\n",
               med, p99, mx, tick_us.size());
+  if (opt.compute_delay > 0)
+    std::printf("compute delay          %.1f x the tick time: mean %.0f us, max %.0f us; %ld periods skipped (controller busy)\n",
+                opt.compute_delay, tick_us.empty() ? 0.0 : sum_delay_us / double(tick_us.size()), max_delay_us,
+                skipped_ticks);
   if (opt.walk) {
     std::printf("locomotion             ticks DS %ld, LS %ld, RS %ld, NS %ld; max swing-foot error %.1f mm\n", phase_ticks[0],
                 phase_ticks[1], phase_ticks[2], phase_ticks[3], 1e3 * max_foot_err);

@@ -6,9 +6,13 @@
 /// (mujoco_backend.hpp): a 2 kg ball at 5 m/s from the sagittal and from the coronal side
 /// (Fig. 7) and a 5 kg ball released from a fixed height, 20 times (Fig. 9). Prints a summary and
 /// writes CSV logs (scripts/plot_sim.py turns them into the plots of docs/simulation.md).
+/// --walk replaces that scenario by locomotion: the planner of include/spwbc/locomotion/ (gait
+/// schedule, centroidal MPC, swing trajectories) makes every tick's references
+/// (docs/locomotion.md); --compute-delay emulates a slower computer (docs/simulation.md).
 ///
 ///   biped_sim [--robot biped|humanoid] [--controller rd|fd|dmc] [--duration S] [--out DIR]
-///             [--no-disturbances] [--quick] [--drop-height M]
+///             [--no-disturbances] [--quick] [--drop-height M] [--walk] [--compute-delay F] ...
+///             (--help lists every option)
 ///
 /// Exit code: 0 the robot stayed up, 1 it fell, 2 set-up error, 3 (--walk) it did not keep the
 /// commanded speed.
@@ -287,7 +291,9 @@ bool parse(int argc, char** argv, Options& o) {
     else if (a == "-h" || a == "--help") {
       std::puts("biped_sim [--robot biped|humanoid] [--controller rd|fd|dmc] [--duration S] [--out DIR] [--no-disturbances] [--quick]\n"
                 "          [--ground-truth] [--world-reference] [--record FILE]\n"
-                "          [--walk] [--walk-speed V] [--yaw-rate W]\n"
+                "          [--walk] [--walk-speed V] [--yaw-rate W] [--lift-height H] [--walk-timing T,TST] [--walk-height DZ]\n"
+                "          [--swing-gains KP_LIN,KD_LIN,KP_ANG,KD_ANG] [--wrench-weight W] [--loop-force-weight W]\n"
+                "          [--contact-height H] [--compute-delay F]\n"
                 "          [--drop-height M] [--body-gains KP_LIN,KD_LIN,KP_ANG,KD_ANG] [--floor-friction MU]");
       std::exit(0);
     } else {

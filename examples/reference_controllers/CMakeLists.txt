@@ -8,9 +8,7 @@ set(_objs)
 foreach(_robot Biped Humanoid)
   add_library(spwbc_reference_controllers_${_robot} OBJECT reference_controllers.cpp)
   target_link_libraries(spwbc_reference_controllers_${_robot} PRIVATE spwbc::spwbc)
-  string(TOLOWER ${_robot} _lower)
-  target_compile_definitions(spwbc_reference_controllers_${_robot} PRIVATE SPWBC_REFERENCE_ROBOT=${_robot}
-                             SPWBC_REFERENCE_ROBOT_LOWER=${_lower})
+  target_compile_definitions(spwbc_reference_controllers_${_robot} PRIVATE SPWBC_REFERENCE_ROBOT=${_robot})
   # the simulation example's controller interface (examples/sim/sim_controllers.hpp): its factories
   # are defined in these translation units
   target_include_directories(spwbc_reference_controllers_${_robot} PRIVATE ${PROJECT_SOURCE_DIR}/examples/sim)

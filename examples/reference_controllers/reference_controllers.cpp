@@ -18,15 +18,19 @@ template class spwbc::wbc::Wbc<SPWBC_ROBOT(Description), spwbc::wbc::Formulation
 #include "sim_controllers.hpp"
 
 namespace spwbc::sim {
-#define SPWBC_SIM_FACTORY(robot, F, name)                                                                          \
-  std::unique_ptr<SimController<SPWBC_ROBOT(Description)>> SPWBC_CAT(make, SPWBC_CAT(robot, F))(                  \
-      const Model<SPWBC_ROBOT(Description)::Tree>& model, const LoopModel<SPWBC_ROBOT(Description)::Loops>& loops, \
-      const wbc::RobotParameters<SPWBC_ROBOT(Description)>& params) {                                              \
-    return std::make_unique<detail::SimControllerOf<wbc::Wbc<SPWBC_ROBOT(Description), wbc::Formulation::F,      \
-                                                             SPWBC_ROBOT(Stack)>>>(name, model, loops, params);    \
-  }
-SPWBC_SIM_FACTORY(SPWBC_REFERENCE_ROBOT_LOWER, RD, "rd")
-SPWBC_SIM_FACTORY(SPWBC_REFERENCE_ROBOT_LOWER, FD, "fd")
-SPWBC_SIM_FACTORY(SPWBC_REFERENCE_ROBOT_LOWER, DMC, "dmc")
+template <class D, wbc::Formulation F, class Stack>
+std::unique_ptr<SimController<D>> makeSimController(const char* name, const Model<typename D::Tree>& model,
+                                                    const LoopModel<typename D::Loops>& loops,
+                                                    const wbc::RobotParameters<D>& params) {
+  return std::make_unique<detail::SimControllerOf<wbc::Wbc<D, F, Stack>>>(name, model, loops, params);
+}
+#define SPWBC_SIM_FACTORY(F)                                                                                  \
+  template std::unique_ptr<SimController<SPWBC_ROBOT(Description)>>                                         \
+  makeSimController<SPWBC_ROBOT(Description), wbc::Formulation::F, SPWBC_ROBOT(Stack)>(                      \
+      const char*, const Model<SPWBC_ROBOT(Description)::Tree>&, const LoopModel<SPWBC_ROBOT(Description)::Loops>&, \
+      const wbc::RobotParameters<SPWBC_ROBOT(Description)>&);
+SPWBC_SIM_FACTORY(RD)
+SPWBC_SIM_FACTORY(FD)
+SPWBC_SIM_FACTORY(DMC)
 #undef SPWBC_SIM_FACTORY
 }  // namespace spwbc::sim

@@ -304,9 +304,9 @@ bool parse(int argc, char** argv, Options& o) {
   return o.controller == "rd" || o.controller == "fd" || o.controller == "dmc";
 }
 
-/// Gains of the body task (eq. 18), the same for the three controllers; the weights stay the
-/// tasks' defaults.
-wbc::PdGains bodyGains(const Scalar g[4]) {
+/// eq. 18's PD gains from {kp_lin, kd_lin, kp_ang, kd_ang} (--body-gains, --swing-gains), the same
+/// for the three controllers.
+wbc::PdGains pdGains(const Scalar g[4]) {
   return {Vector3::Constant(g[2]), Vector3::Constant(g[3]), Vector3::Constant(g[0]), Vector3::Constant(g[1])};
 }
 
@@ -380,8 +380,9 @@ int run(const Options& opt) {
     std::fprintf(stderr, "controller %s for %s not compiled in\n", opt.controller.c_str(), R::name);
     return 2;
   }
-  ctrl->setBodyGains(bodyGains(opt.body_gains));
-  ctrl->setSwingGains(bodyGains(opt.swing_gains));
+  ctrl->setBodyGains(pdGains(opt.body_gains));
+  const wbc::PdGains swing_gains = pdGains(opt.swing_gains);
+  ctrl->setSwingGains(swing_gains);
   ctrl->setLevel2Weights(opt.wrench_weight, opt.loop_force_weight);
 
   // Locomotion (--walk): the planner (gait schedule, footholds, centroidal MPC at 100 Hz, swing
@@ -398,7 +399,8 @@ int run(const Options& opt) {
   std::vector<Scalar> seg_speed_sum(segments.size(), 0.0);
   std::vector<long> seg_speed_n(segments.size(), 0);
   Scalar max_foot_err = 0;
-  double swing_res2 = 0, swing_des2 = 0;
+  double swing_res2 = 0, swing_des2 = 0;  // sums over the swing feet of the computed ticks
+  long swing_n = 0;
   long mpc_not_ok = 0;
   if (opt.walk) {
     planner.mpc.model = locomotion::srbModelFromTree(model, data, q0, 0);  // data: kinematics of q0
@@ -588,22 +590,23 @@ int run(const Options& opt) {
         consecutive_failures = 0;
       }
       if (out.fallback) ++fallback_ticks;
-      if (opt.walk && !out.fallback) {
+      if (opt.walk && !out.fallback && lrefs.phase != wbc::ContactPhase::DS) {
         // Swing task residual: the swing sole's acceleration J v̇ + J̇ v of the solution against the
         // task's desired acceleration a* (eq. 18's PD law with the swing gains), linear part.
+        computeJointJacobians(model, data, q);
+        computeBiasAccelerations(model, data, q, v);
         for (int sd = 0; sd < 2; ++sd) {
           if (wbc::inContact(lrefs.phase, sd)) continue;
           const int f = D::Contacts::frame[std::size_t(sd)], b = D::Frames::body[std::size_t(f)];
           const SE3& Xf = params.frame_placement[std::size_t(f)];
-          computeJointJacobians(model, data, q);
-          computeBiasAccelerations(model, data, q, v);
           Mat<6, NV> Jf;
           getFrameJacobian(model, data, b, Xf, ReferenceFrame::LocalWorldAligned, Jf);
           const Motion a_qp = Jf * out.vdot + frameBiasAcceleration(model, data, b, Xf, ReferenceFrame::LocalWorldAligned);
           const Motion tw = Jf * v;
-          const Motion a_des = wbc::pdAcceleration(data.oMi[std::size_t(b)] * Xf, tw, ref.frame[std::size_t(f)], bodyGains(opt.swing_gains));
+          const Motion a_des = wbc::pdAcceleration(wbc::framePlacement(data, params, f), tw, ref.frame[std::size_t(f)], swing_gains);
           swing_res2 += (a_qp.tail<3>() - a_des.tail<3>()).squaredNorm();
           swing_des2 += a_des.tail<3>().squaredNorm();
+          ++swing_n;
         }
       }
       if (ctrl->minContactCoefficient() < -1e-6) ++negative_lambda_ticks;
@@ -627,13 +630,14 @@ int run(const Options& opt) {
     // Tick times are capped at 2 ms before scaling (host preemptions are not compute time).
     const hardware::JointCommandT<NA> filtered = safety.filter(cmd);
     const bool delayed = opt.compute_delay > 0 && !safety.engaged();
-    if (delayed && pending_at >= 0 && pending_at <= t + 1e-12) {  // due at this period's start
-      robot.write(pending);
-      pending_at = -1;
-    }
+    auto deliverDue = [&](Scalar now) {  // the pending command reaches the drives once due
+      if (pending_at >= 0 && now + 1e-12 >= pending_at) {
+        robot.write(pending);
+        pending_at = -1;
+      }
+    };
+    if (delayed) deliverDue(t);  // due at this period's start: before this tick's command replaces it
     if (delayed && computed) {
-      // the host's preemptions (the first tick, the shared machine's neighbours) are not compute
-      // time of the emulated computer: tick times are capped at 2 ms before scaling
       const Scalar d = opt.compute_delay * std::min(Scalar(us), Scalar(2000)) * 1e-6;
       pending = filtered;
       pending_at = busy_until = t + d;
@@ -656,10 +660,7 @@ int run(const Options& opt) {
     if (delayed) {
       const Scalar h = dt / robot.substeps();
       for (int j = 0; j < robot.substeps(); ++j) {
-        if (pending_at >= 0 && t + j * h + 1e-12 >= pending_at) {
-          robot.write(pending);
-          pending_at = -1;
-        }
+        deliverDue(t + j * h);
         robot.substep();
       }
       robot.refreshReading();
@@ -792,8 +793,8 @@ int run(const Options& opt) {
     std::printf("locomotion             ticks DS %ld, LS %ld, RS %ld, NS %ld; max swing-foot error %.1f mm\n", phase_ticks[0],
                 phase_ticks[1], phase_ticks[2], phase_ticks[3], 1e3 * max_foot_err);
     std::printf("swing task             RMS |p̈_solution - p̈*| %.2f m/s², RMS |p̈*| %.2f m/s² (linear, over the swing ticks)\n",
-                std::sqrt(swing_res2 / double(std::max<long>(1, phase_ticks[1] + phase_ticks[2]))),
-                std::sqrt(swing_des2 / double(std::max<long>(1, phase_ticks[1] + phase_ticks[2]))));
+                std::sqrt(swing_res2 / double(std::max<long>(1, swing_n))),
+                std::sqrt(swing_des2 / double(std::max<long>(1, swing_n))));
     std::printf("MPC (N = 10, 100 Hz)   %zu solves, %ld not optimal; planner tick with a solve: median %.0f us, max %.0f us\n",
                 mpc_us.size(), mpc_not_ok, percentile(mpc_us, 0.5),
                 mpc_us.empty() ? 0.0 : *std::max_element(mpc_us.begin(), mpc_us.end()));
@@ -810,7 +811,7 @@ int run(const Options& opt) {
     const Scalar v_mean = seg_speed_sum[i] / Scalar(seg_speed_n[i]), c = segments[i].speed;
     if (std::abs(v_mean - c) > std::max(0.3 * c, Scalar(0.1))) speed_ok = false;
   }
-  if (!speed_ok) std::printf("speed tracking         FAILED: a segment's mean speed is off its command by more than 30 %%\n");
+  if (!speed_ok) std::printf("speed tracking         FAILED: a segment's mean speed is off its command by more than 30 %% (0.1 m/s standing)\n");
   for (EventKind kind : {EventKind::Sagittal, EventKind::Coronal, EventKind::Drop}) {
     int n = 0;
     Scalar sp = 0, mp = 0, sv = 0, mv = 0, my = 0, J = 0;

@@ -89,23 +89,13 @@ class SimControllerOf final : public SimController<typename Ctrl::Description> {
 };
 }  // namespace detail
 
-/// The six (robot, formulation) controllers behind the interface, defined in the reference
-/// controllers' translation units (examples/reference_controllers/reference_controllers.cpp), where
-/// the controller classes are instantiated: a user of the interface never instantiates one.
-using BipedD = robots::BipedDescription;
-std::unique_ptr<SimController<BipedD>> makebipedRD(const Model<BipedD::Tree>&, const LoopModel<BipedD::Loops>&,
-                                                   const wbc::RobotParameters<BipedD>&);
-std::unique_ptr<SimController<BipedD>> makebipedFD(const Model<BipedD::Tree>&, const LoopModel<BipedD::Loops>&,
-                                                   const wbc::RobotParameters<BipedD>&);
-std::unique_ptr<SimController<BipedD>> makebipedDMC(const Model<BipedD::Tree>&, const LoopModel<BipedD::Loops>&,
-                                                    const wbc::RobotParameters<BipedD>&);
-
-using HumanoidD = robots::HumanoidDescription;
-std::unique_ptr<SimController<HumanoidD>> makehumanoidRD(const Model<HumanoidD::Tree>&, const LoopModel<HumanoidD::Loops>&,
-                                                         const wbc::RobotParameters<HumanoidD>&);
-std::unique_ptr<SimController<HumanoidD>> makehumanoidFD(const Model<HumanoidD::Tree>&, const LoopModel<HumanoidD::Loops>&,
-                                                         const wbc::RobotParameters<HumanoidD>&);
-std::unique_ptr<SimController<HumanoidD>> makehumanoidDMC(const Model<HumanoidD::Tree>&, const LoopModel<HumanoidD::Loops>&,
-                                                          const wbc::RobotParameters<HumanoidD>&);
+/// The controller wbc::Wbc<D, F, Stack> behind the interface. Only declared here: it is defined
+/// and explicitly instantiated for the reference robots in the reference controllers' translation
+/// units (examples/reference_controllers/reference_controllers.cpp), where the controller classes
+/// are instantiated, so a user of the interface never instantiates one.
+template <class D, wbc::Formulation F, class Stack>
+std::unique_ptr<SimController<D>> makeSimController(const char* name, const Model<typename D::Tree>& model,
+                                                    const LoopModel<typename D::Loops>& loops,
+                                                    const wbc::RobotParameters<D>& params);
 
 }  // namespace spwbc::sim

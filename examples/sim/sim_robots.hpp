@@ -71,16 +71,10 @@ template <class R>
 std::unique_ptr<SimController<typename R::Description>> makeController(
     const char* f, const Model<typename R::Tree>& m, const LoopModel<typename R::Description::Loops>& l,
     const wbc::RobotParameters<typename R::Description>& p) {
-  if constexpr (std::is_same_v<R, bipedRobot>) {
-    if (std::strcmp(f, "rd") == 0) return makebipedRD(m, l, p);
-    if (std::strcmp(f, "fd") == 0) return makebipedFD(m, l, p);
-    if (std::strcmp(f, "dmc") == 0) return makebipedDMC(m, l, p);
-  } else if constexpr (std::is_same_v<R, humanoidRobot>) {
-    if (std::strcmp(f, "rd") == 0) return makehumanoidRD(m, l, p);
-    if (std::strcmp(f, "fd") == 0) return makehumanoidFD(m, l, p);
-    if (std::strcmp(f, "dmc") == 0) return makehumanoidDMC(m, l, p);
-  }
+  using D = typename R::Description;
+  if (std::strcmp(f, "rd") == 0) return makeSimController<D, wbc::Formulation::RD, typename R::Stack>("rd", m, l, p);
+  if (std::strcmp(f, "fd") == 0) return makeSimController<D, wbc::Formulation::FD, typename R::Stack>("fd", m, l, p);
+  if (std::strcmp(f, "dmc") == 0) return makeSimController<D, wbc::Formulation::DMC, typename R::Stack>("dmc", m, l, p);
   return nullptr;
 }
-
 }  // namespace spwbc::sim

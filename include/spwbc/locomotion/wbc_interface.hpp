@@ -51,8 +51,7 @@ void measureLocomotion(const Data<typename D::Tree>& data, const wbc::RobotParam
   m.omega = oMb.R * v.template head<3>();
   m.pdot = oMb.R * v.template segment<3>(3);
   for (int s = 0; s < 2; ++s) {
-    const int f = D::Contacts::frame[std::size_t(s)];
-    const SE3 oMf = data.oMi[std::size_t(D::Frames::body[std::size_t(f)])] * params.frame_placement[std::size_t(f)];
+    const SE3 oMf = wbc::framePlacement(data, params, D::Contacts::frame[std::size_t(s)]);
     m.sole[s] = oMf.p;
     m.sole_yaw[s] = yawOf(oMf.R);
   }

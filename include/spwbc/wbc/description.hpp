@@ -164,4 +164,11 @@ struct RobotParameters {
   }
 };
 
+/// World placement oMf of operational frame `f` of D: the placement of the frame's body in `data`
+/// (a Data of D::Tree after forward kinematics) times the frame's placement in `params`.
+template <RobotDescription D, class TreeData>
+SE3 framePlacement(const TreeData& data, const RobotParameters<D>& params, int f) {
+  return data.oMi[std::size_t(D::Frames::body[std::size_t(f)])] * params.frame_placement[std::size_t(f)];
+}
+
 }  // namespace spwbc::wbc

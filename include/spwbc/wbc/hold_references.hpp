@@ -15,7 +15,7 @@ References<D> holdReferences(const Model<typename D::Tree>& model, Data<typename
   r.mode = 0;
   forwardKinematics(model, data, q);
   for (int f = 0; f < D::Frames::N; ++f) {
-    const SE3 X = data.oMi[std::size_t(D::Frames::body[std::size_t(f)])] * params.frame_placement[std::size_t(f)];
+    const SE3 X = framePlacement(data, params, f);
     r.frame[std::size_t(f)].p = X.p;
     r.frame[std::size_t(f)].R = X.R;
   }

@@ -28,7 +28,7 @@ bool supportFrame(const Data<typename D::Tree>& data, const RobotParameters<D>& 
   for (int c = 0; c < D::Contacts::N; ++c) {
     if (!closed[std::size_t(c)]) continue;
     const int f = D::Contacts::frame[std::size_t(c)];
-    const SE3 X = data.oMi[std::size_t(D::Frames::body[std::size_t(f)])] * params.frame_placement[std::size_t(f)];
+    const SE3 X = framePlacement(data, params, f);
     p += X.p;
     heading += Vector3(X.R(0, 0), X.R(1, 0), 0);
     ++n;

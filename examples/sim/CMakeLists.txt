@@ -29,17 +29,16 @@ if(SPWBC_BUILD_TESTS)
     set_tests_properties(biped_sim_quick_${_ctrl} PROPERTIES LABELS mujoco TIMEOUT 300)
     add_test(NAME humanoid_sim_quick_${_ctrl} COMMAND biped_sim --robot humanoid --quick --controller ${_ctrl})
     set_tests_properties(humanoid_sim_quick_${_ctrl} PROPERTIES LABELS mujoco TIMEOUT 300)
+    add_test(NAME humanoid_walk_quick_${_ctrl} COMMAND biped_sim --robot humanoid --walk --quick --controller ${_ctrl})
+    set_tests_properties(humanoid_walk_quick_${_ctrl} PROPERTIES LABELS mujoco TIMEOUT 300)
     # Compute delay (docs/simulation.md): the quick scenario with commands reaching the drives
     # after 4 x the measured tick time; exit code 0 = stayed up.
     add_test(NAME biped_sim_delay_${_ctrl} COMMAND biped_sim --quick --compute-delay 4 --controller ${_ctrl})
     set_tests_properties(biped_sim_delay_${_ctrl} PROPERTIES LABELS mujoco TIMEOUT 300)
     # Walking (docs/locomotion.md): 0.5 m/s for 3.5 s on the state estimator; exit code 0 = stayed
-    # up and the mean forward speed of the second half is within 30 % of the command. FD-WBC and
-    # DMC only: RD-WBC falls at the first step (docs/locomotion.md, "In MuJoCo").
-    if(NOT _ctrl STREQUAL "rd")
-      add_test(NAME biped_walk_quick_${_ctrl} COMMAND biped_sim --walk --quick --controller ${_ctrl})
-      set_tests_properties(biped_walk_quick_${_ctrl} PROPERTIES LABELS mujoco TIMEOUT 300)
-    endif()
+    # up and the mean forward speed of the second half is within 30 % of the command.
+    add_test(NAME biped_walk_quick_${_ctrl} COMMAND biped_sim --walk --quick --controller ${_ctrl})
+    set_tests_properties(biped_walk_quick_${_ctrl} PROPERTIES LABELS mujoco TIMEOUT 300)
     # The soak (docs/reliability.md): 15 simulated minutes of standing after the Fig. 7 pushes and
     # the 20 drops, on the state estimator; exit code 0 = stayed up. Several minutes of CPU each, so
     # a local check outside CI: ctest --test-dir build -C soak -L soak

@@ -5,7 +5,7 @@ add_executable(test_wbc test_wbc.cpp test_wbc_nomalloc.cpp test_wbc_replay.cpp t
   test_humanoid_wbc.cpp test_bad_input.cpp test_support_frame.cpp)
 target_link_libraries(test_wbc PRIVATE spwbc_test_common spwbc_reference_controllers)
 set_target_properties(test_wbc PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
-target_include_directories(test_wbc PRIVATE ${PROJECT_SOURCE_DIR}/tools)
+target_include_directories(test_wbc PRIVATE ${PROJECT_SOURCE_DIR}/tools ${PROJECT_SOURCE_DIR}/examples)
 add_test(NAME test_wbc COMMAND test_wbc --gtest_filter=-NoMalloc.*:BadInput.*)
 set_tests_properties(test_wbc PROPERTIES LABELS unit TIMEOUT 900)
 add_test(NAME test_wbc_nomalloc COMMAND test_wbc --gtest_filter=NoMalloc.*)

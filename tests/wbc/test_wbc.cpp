@@ -4,6 +4,10 @@
 // Table V sizes, the Fig. 7 disturbances on the QP's unclamped torques, and bad input.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <sstream>
+
+#include "state_record.hpp"
 #include "wbc_fixture.hpp"
 
 // The file's own scope: the layer's tests share one unity-built translation unit.
@@ -100,6 +104,109 @@ TEST(Wbc, RdDropsEq6AndSatisfiesTheRest) {
   // RD does not enforce eq. 6: with parallel v̇ = 0 and moving cranks the loop accelerations are
   // violated on every random state (J_l v̇ − γ = −γ at the parallel columns' zero accelerations).
   EXPECT_GT(min_loop, 1e-3);
+}
+
+TEST(Wbc, RdKeepsEq14OnlyWhereTheLoopForcesReach) {
+  // The rows of eq. 14 RD keeps at the parallel DoFs span range(J_{l,P}ᵀ) (wbc/loop_reachable_rows.hpp).
+  // Independent check: J_l from the loop layer, its null space at the parallel passive columns from
+  // an SVD, and the analytic one: each rod's closure point lies on the rod's axis (its -z), so the
+  // rod spinning about it (the rod joint's z DoF) is the only motion the closures do not see.
+  static WbcFixture f;
+  constexpr auto pp = [] {
+    std::array<int, 12> r{};
+    int n = 0;
+    for (int p : BipedTree::passive_v)
+      for (int k : BipedTree::parallel_v)
+        if (p == k) r[std::size_t(n++)] = p;
+    return r;
+  }();
+  int checked = 0;
+  for (int trial = 0; trial < 10; ++trial) {
+    Vec<39> q;
+    Vec<34> v;
+    if (!f.randomClosedState(q, v)) continue;
+    computeJointJacobians(f.model, f.data, q);
+    computeLoopJacobian(f.model, f.data, f.loops, f.ld);
+    Mat<12, 12> B;
+    const int r = wbc::detail::loopReachableBasis(f.ld.J.data(), 12, pp.data(), 12, B.data());
+    Eigen::MatrixXd Jp(12, 12);
+    for (int k = 0; k < 12; ++k) Jp.col(k) = f.ld.J.col(pp[std::size_t(k)]);
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(Jp, Eigen::ComputeFullV);
+    const Eigen::VectorXd sv = svd.singularValues();
+    const int rank = int((sv.array() > 1e-9 * sv[0]).count());
+    EXPECT_EQ(r, rank);
+    EXPECT_EQ(r, 8);  // 2 ankles x 2 rods x (3 ball DoFs - the spin)
+    const Eigen::MatrixXd Br = B.topRows(r);
+    EXPECT_LT((Br * Br.transpose() - Eigen::MatrixXd::Identity(r, r)).norm(), 1e-12);
+    EXPECT_LT((Br * svd.matrixV().rightCols(12 - rank)).norm(), 1e-12);  // no row along the null space
+    EXPECT_EQ(B.bottomRows(12 - r).norm(), 0.0);
+    for (int k = 0; k < 12; ++k) {  // the analytic null space: the rods' z DoFs
+      const int dof = pp[std::size_t(k)];
+      const bool spin = dof == BipedTree::idx_v[std::size_t(BipedBodies::rod_a[0])] + 2 ||
+                        dof == BipedTree::idx_v[std::size_t(BipedBodies::rod_b[0])] + 2 ||
+                        dof == BipedTree::idx_v[std::size_t(BipedBodies::rod_a[1])] + 2 ||
+                        dof == BipedTree::idx_v[std::size_t(BipedBodies::rod_b[1])] + 2;
+      EXPECT_EQ(Jp.col(k).norm() < 1e-12, spin) << "DoF " << dof << ": |J_l column| " << Jp.col(k).norm();
+      if (spin) {
+        EXPECT_LT(Br.col(k).norm(), 1e-15);
+      }
+    }
+    ++checked;
+  }
+  EXPECT_GE(checked, 8);
+}
+
+TEST(Wbc, RdSwingLegTracksAsWellAsFd) {
+  // Single support while walking: RD's swing-sole task (level 2) is met as well as FD's. Were RD to
+  // keep eq. 14 along the rods' spin (no loop force there), those rows would take DoFs of the swing
+  // leg at level 1 and the swing sole would miss its acceleration (measured on the first swing of a
+  // walk with RD keeping every row: RD 27-34 m/s² against FD 0.03-0.3 in the sole's angular rows).
+  // Ticks: the first swing of a MuJoCo walk (tests/wbc/data_walk_single_support.txt, ten ticks of a
+  // biped_sim --record, the fields of examples::recordFields in text). The residual
+  // J v̇* + J̇v − a* of the swing sole is computed here from the dynamics layer, not from the rows.
+  static WbcFixture f;
+  static BipedRdWbc rd(f.model, f.loops, f.params);
+  static BipedFdWbc fd(f.model, f.loops, f.params);
+  std::ifstream in(std::string(SPWBC_SOURCE_DIR) + "/tests/wbc/data_walk_single_support.txt");
+  ASSERT_TRUE(in.good());
+  std::string line;
+  std::getline(in, line);  // comment
+  const auto& gains = rd.task<wbc::OpenContactTracking>().gains;
+  const int swing = BipedFrames::sole[1], foot = BipedBodies::foot[1];
+  const SE3& X = f.params.frame_placement[std::size_t(swing)];
+  WorstError e_rd("RD swing-sole residual (walking, LS) [m/s², rad/s²]"), e_fd("FD swing-sole residual (walking, LS)");
+  int n = 0;
+  while (std::getline(in, line)) {
+    std::istringstream ls(line);
+    Vec<39> q;
+    Vec<34> v;
+    BipedReferences ref;
+    double mode = 0;
+    examples::recordFields(mode, q, v, ref, [&](double* p, int k) {
+      for (int i = 0; i < k; ++i) ls >> p[i];
+    });
+    ASSERT_FALSE(ls.fail());
+    ref.mode = int(mode);
+    ASSERT_EQ(ref.mode, int(ContactPhase::LS));
+    WbcOutput o_rd, o_fd;
+    ASSERT_EQ(rd.tick(q, v, ref, o_rd), wbc::WbcStatus::Ok);
+    ASSERT_EQ(fd.tick(q, v, ref, o_fd), wbc::WbcStatus::Ok);
+    Mat<6, 34> J;
+    computeJointJacobians(f.model, f.data, q);
+    getFrameJacobian(f.model, f.data, foot, X, ReferenceFrame::LocalWorldAligned, J);
+    computeBiasAccelerations(f.model, f.data, q, v);
+    const Motion bias = frameBiasAcceleration(f.model, f.data, foot, X, ReferenceFrame::LocalWorldAligned);
+    forwardKinematics(f.model, f.data, q);
+    const Motion target = wbc::pdAcceleration(f.data.oMi[std::size_t(foot)] * X, J * v, ref.frame[std::size_t(swing)], gains);
+    const Scalar r_rd = (J * o_rd.vdot + bias - target).norm(), r_fd = (J * o_fd.vdot + bias - target).norm();
+    e_rd.add(r_rd);
+    e_fd.add(r_fd);
+    // measured: RD within 2 % of FD on every tick (0.013-13 m/s²: the parallel inertia RD neglects);
+    // the lost swing DoFs cost 27 m/s²
+    EXPECT_LE(r_rd, 1.1 * r_fd + 0.01) << "tick " << n;
+    ++n;
+  }
+  EXPECT_EQ(n, 10);
 }
 
 TEST(Wbc, QuasiStaticStandingMatchesHandComputation) {

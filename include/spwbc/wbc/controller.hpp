@@ -31,6 +31,7 @@
 
 #include "spwbc/loops/constraints.hpp"
 #include "spwbc/model/configuration.hpp"
+#include "spwbc/wbc/loop_reachable_rows.hpp"
 #include "spwbc/wbc/mode_problem.hpp"
 #include "spwbc/wbc/status.hpp"
 
@@ -219,6 +220,27 @@ class Wbc {
   std::array<int, std::size_t(Tree::NB)> full_idx_q_{}, full_idx_v_{};
   detail::Fallback<NA> fallback_;
 
+  /// RD: the passive parallel DoFs (no acceleration variable) and the basis of the rows of eq. 14
+  /// kept there (wbc/loop_reachable_rows.hpp), computed per tick from J_l.
+  static constexpr int NPP = [] {
+    int n = 0;
+    if (F == Formulation::RD)
+      for (int p : PTree::passive_v)
+        for (int k : PTree::parallel_v) n += p == k;
+    return n;
+  }();
+  static constexpr std::array<int, std::size_t(NPP)> passive_parallel_v_ = [] {
+    std::array<int, std::size_t(NPP)> r{};
+    int n = 0;
+    if (F == Formulation::RD)
+      for (int p : PTree::passive_v)
+        for (int k : PTree::parallel_v)
+          if (p == k) r[std::size_t(n++)] = p;
+    return r;
+  }();
+  Mat<NPP, NPP> Bpp_ = Mat<NPP, NPP>::Zero();
+  int rpp_ = 0;
+
   static constexpr auto body_map_ = ModeTraits<ProblemDescription, kProblemFormulation, 0>::body_map;
   static constexpr std::array<int, std::size_t(NCT)> contact_frame_ = D::Contacts::frame;
   static constexpr std::array<int, std::size_t(NCT)> contact_nvert_ = D::Contacts::nvert;
@@ -276,6 +298,9 @@ void Wbc<D, F, Stack>::computeKinematics(const Vec<NQ>& q, const Vec<NV>& v) {
     if constexpr (PLoops::NC > 0) {
       computeLoopJacobian(*pmodel_, data, loops_, loop_data);  // data.oMi / data.J at q (crba)
       kin.Jl = loop_data.J;
+      if constexpr (NPP > 0)
+        rpp_ = detail::loopReachableBasis(kin.Jl.data(), PLoops::NC, passive_parallel_v_.data(), NPP,
+                                          Bpp_.data());
     }
     if constexpr (F == Formulation::FD) computeJdt();
   }
@@ -374,6 +399,10 @@ TaskContext Wbc<D, F, Stack>::tickContext(const Refs& ref) const {
   c.base_v = PTree::base_v.data();
   c.actuated_v = PTree::actuated_v.data();
   c.passive_v = PTree::passive_v.data();
+  c.npp = NPP;
+  c.rpp = rpp_;
+  c.passive_parallel_v = passive_parallel_v_.data();
+  c.Bpp = Bpp_.data();
   c.idx_q = PTree::idx_q.data();
   c.idx_v = PTree::idx_v.data();
   c.body_map = body_map_.data();

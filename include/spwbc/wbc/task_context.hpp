@@ -33,6 +33,12 @@ struct TaskContext {
   const int* base_v = nullptr;     ///< 6
   const int* actuated_v = nullptr; ///< na
   const int* passive_v = nullptr;  ///< np
+  /// RD: the npp passive parallel DoFs (no acceleration variable) and the basis of the rows of
+  /// eq. 14 kept there (wbc/loop_reachable_rows.hpp): the first rpp rows of Bpp (npp × npp,
+  /// column-major). npp = 0 in FD and DMC (every passive row is kept as it is).
+  int npp = 0, rpp = 0;
+  const int* passive_parallel_v = nullptr;
+  const Scalar* Bpp = nullptr;
   const int* idx_q = nullptr;      ///< per problem body: first q index
   const int* idx_v = nullptr;      ///< per problem body: first v index
   const int* body_map = nullptr;   ///< description (full) body -> problem body, -1 if removed

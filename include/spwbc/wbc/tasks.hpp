@@ -132,7 +132,9 @@ struct JointAccelerationLimits {
 // ---------------------------------------------------------------------------------------------
 // Motion and force tasks
 
-/// Zero torque at the passive joints, eq. 14: w Π_p e(ξ) = 0.
+/// Zero torque at the passive joints, eq. 14: w Π_p e(ξ) = 0. In RD the rows at the passive
+/// parallel DoFs are those the loop forces reach, w Bᵀ Π_P e(ξ) = 0 (wbc/loop_reachable_rows.hpp),
+/// followed by npp − rpp zero rows.
 struct PassiveZeroTorque {
   static constexpr TaskType type = TaskType::Equality;
   template <class P>
@@ -140,10 +142,25 @@ struct PassiveZeroTorque {
   Scalar weight = 10.0;
   SPWBC_NOINLINE int fill(const TaskContext& c, MatRef A, VecRef b, int r) const {
     const CMatMap E = c.Emat();
+    int n = 0;
     for (int i = 0; i < c.np; ++i) {
       const int dof = c.passive_v[i];
-      A.row(r + i) = weight * E.row(dof);
-      b(r + i) = -weight * c.nle[dof];
+      if (c.npp > 0 && c.v_to_x[dof] < 0) continue;  // RD's parallel rows: below
+      A.row(r + n) = weight * E.row(dof);
+      b(r + n) = -weight * c.nle[dof];
+      ++n;
+    }
+    for (int i = 0; i < c.npp; ++i, ++n) {
+      A.row(r + n).setZero();
+      b(r + n) = 0;
+      if (i >= c.rpp) continue;
+      for (int k = 0; k < c.npp; ++k) {
+        const Scalar w = weight * c.Bpp[i + std::ptrdiff_t(k) * c.npp];
+        if (w == 0) continue;
+        const int dof = c.passive_parallel_v[k];
+        A.row(r + n) += w * E.row(dof);
+        b(r + n) -= w * c.nle[dof];
+      }
     }
     return c.np;
   }

@@ -212,6 +212,8 @@ void worstCase(benchmark::State& st, C& c, B& b, int mode) {
   st.counters["max_iters"] = double(max_iterations);
 }
 
+const char* kModeNames[4] = {"DS", "LS", "RS", "NS"};
+
 std::string g_replay;  // --replay=FILE
 bool g_replay_loaded = false;
 std::string g_replay_error;  // why the first robot's read failed (the file, or whose it is not)
@@ -219,8 +221,9 @@ std::string g_replay_error;  // why the first robot's read failed (the file, or 
 template <class C, class D>
 void replayCase(benchmark::State& st, C& c, const std::vector<examples::RecordedTick<D>>& rec) {
   using Clock = std::chrono::steady_clock;
-  std::vector<double> us;
+  std::vector<double> us, us_phase[4];
   us.reserve(rec.size());
+  for (auto& u : us_phase) u.reserve(rec.size());
   typename C::Output out;
   long not_ok = 0, degraded = 0;
   int max_iterations = 0;
@@ -230,6 +233,7 @@ void replayCase(benchmark::State& st, C& c, const std::vector<examples::Recorded
       const auto t0 = Clock::now();
       const wbc::WbcStatus s = c.tick(t.q, t.v, t.ref, out);
       us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+      if (t.ref.mode >= 0 && t.ref.mode < 4) us_phase[t.ref.mode].push_back(us.back());
       total += us.back();
       not_ok += s != wbc::WbcStatus::Ok;
       degraded += s == wbc::WbcStatus::Degraded;
@@ -239,6 +243,8 @@ void replayCase(benchmark::State& st, C& c, const std::vector<examples::Recorded
   }
   st.counters["n"] = double(rec.size());
   percentileCounters(st, "", us);
+  for (int m = 0; m < 4; ++m)  // per contact phase (Table V's rows), medians only
+    if (!us_phase[m].empty()) st.counters[std::string(kModeNames[m]) + "_p50"] = examples::percentile(us_phase[m], 0.5);
   st.counters["not_ok"] = double(not_ok);
   st.counters["degraded"] = double(degraded);
   st.counters["max_iters"] = double(max_iterations);
@@ -258,8 +264,6 @@ class TableReporter : public benchmark::ConsoleReporter {
     ConsoleReporter::ReportRuns(runs);
   }
 };
-
-const char* kModeNames[4] = {"DS", "LS", "RS", "NS"};
 
 template <class B>
 void registerRobot(const std::string& robot, B& (*get)()) {

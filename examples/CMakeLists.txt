@@ -11,6 +11,9 @@ endforeach()
 add_subdirectory(sim)
 # firmware_loop runs a reference controller: linked from the library compiled once per build.
 target_link_libraries(firmware_loop PRIVATE spwbc_reference_controllers)
+# model_error (Table III on a recorded run) replays the record through the biped's FD-WBC.
+target_link_libraries(model_error PRIVATE spwbc_reference_controllers)
+target_include_directories(model_error PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 if(SPWBC_BUILD_TESTS)
   # Statuses and commands only (exit code); the loop's timing is reported, never asserted.
   add_test(NAME firmware_loop_quick COMMAND firmware_loop --ticks 2000)

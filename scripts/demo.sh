@@ -14,6 +14,6 @@ cmake --build build --parallel "$(nproc)"
 ./build/examples/sim/biped_sim --robot humanoid --controller rd --out build/sim_logs
 # Walking (docs/locomotion.md): gait schedule, centroidal MPC and swing trajectories feeding the
 # WBC, 0.5 m/s for 3.5 s under RD-WBC (--walk without --quick runs the whole walk -> fast walk ->
-# run profile, which falls at the fast walk).
+# run profile, which walks and fast-walks and falls before the run).
 ./build/examples/sim/biped_sim --walk --quick --controller rd --out build/sim_logs/walk
 ./build/benchmarks/bench_dynamics --benchmark_repetitions=3 --benchmark_report_aggregates_only=true

@@ -7,8 +7,9 @@
 /// (Fig. 7) and a 5 kg ball released from a fixed height, 20 times (Fig. 9). Prints a summary and
 /// writes CSV logs (scripts/plot_sim.py turns them into the plots of docs/simulation.md).
 /// --walk replaces that scenario by locomotion: the planner of include/spwbc/locomotion/ (gait
-/// schedule, centroidal MPC, swing trajectories) makes every tick's references
-/// (docs/locomotion.md); --compute-delay emulates a slower computer (docs/simulation.md).
+/// schedule, centroidal MPC, swing trajectories) makes every tick's references, and the swing
+/// leg's drives track SPIK joint references of the swing trajectory (--swing-pd;
+/// docs/locomotion.md); --compute-delay emulates a slower computer (docs/simulation.md).
 ///
 ///   biped_sim [--robot biped|humanoid] [--controller rd|fd|dmc] [--duration S] [--out DIR]
 ///             [--no-disturbances] [--quick] [--drop-height M] [--walk] [--compute-delay F] ...
@@ -78,13 +79,14 @@ struct Options {
   Scalar walk_speed = -1;  // < 0: the speed profile walk → fast walk → run → stand (Table II)
   Scalar yaw_rate = 0;     // [rad/s] commanded with a fixed --walk-speed
   Scalar swing_gains[4] = {400, 40, 200, 30};  // kp_lin, kd_lin, kp_ang, kd_ang of the swing-foot task
-  Scalar walk_height_offset = 0;  // [m] CoM height command relative to the start pose
+  Scalar walk_height_offset = -0.03;  // [m] CoM height command relative to the start pose (docs/locomotion.md)
   Scalar wrench_weight = -1;      // weight of the contact-wrench task (< 0: the task's default)
   Scalar loop_force_weight = -1;  // weight of the loop-force minimisation (< 0: the task's default)
   Scalar lift_height = 0.04;      // [m] swing apex (h of S2; the library's default is 0.08)
   Scalar walk_timing[2] = {-1, -1};  // walk gait period, stance [s] (< 0: GaitSettings' default)
   Scalar compute_delay = 0;       // > 0: each tick's command takes effect after its measured tick time × this factor
   Scalar contact_height = 0;      // [m] > 0: a swing sole lower than this counts as touched down (0: schedule only)
+  Scalar swing_pd[2] = {300, 10};  // drive PD of the swing leg on SPIK references of the swing trajectory (0: off)
 };
 
 /// The commanded forward speed of --walk: piecewise constant segments (the planner ramps them at
@@ -278,6 +280,9 @@ bool parse(int argc, char** argv, Options& o) {
     else if (a == "--contact-height") o.contact_height = std::atof(next("metres"));
     else if (a == "--lift-height") o.lift_height = std::atof(next("metres"));
     else if (a == "--compute-delay") o.compute_delay = std::atof(next("factor"));
+    else if (a == "--swing-pd") {
+      if (std::sscanf(next("KP,KD"), "%lf,%lf", &o.swing_pd[0], &o.swing_pd[1]) != 2) return false;
+    }
     else if (a == "--walk-timing") {
       if (std::sscanf(next("PERIOD,STANCE"), "%lf,%lf", &o.walk_timing[0], &o.walk_timing[1]) != 2) return false;
     }
@@ -293,7 +298,7 @@ bool parse(int argc, char** argv, Options& o) {
                 "          [--ground-truth] [--world-reference] [--record FILE]\n"
                 "          [--walk] [--walk-speed V] [--yaw-rate W] [--lift-height H] [--walk-timing T,TST] [--walk-height DZ]\n"
                 "          [--swing-gains KP_LIN,KD_LIN,KP_ANG,KD_ANG] [--wrench-weight W] [--loop-force-weight W]\n"
-                "          [--contact-height H] [--compute-delay F]\n"
+                "          [--contact-height H] [--compute-delay F] [--swing-pd KP,KD]\n"
                 "          [--drop-height M] [--body-gains KP_LIN,KD_LIN,KP_ANG,KD_ANG] [--floor-friction MU]");
       std::exit(0);
     } else {
@@ -438,6 +443,10 @@ int run(const Options& opt) {
   // WBC stays in charge.
   Vec<NA> kp, kd;
   sim::driveGains<Tree>(kp, kd);
+  static Data<Tree> spik_data;  // --swing-pd
+  static LoopData<Loops> spik_ld;
+  bool spik_started[2] = {false, false};
+  Vec<NA> spik_prev[2] = {Vec<NA>::Zero(), Vec<NA>::Zero()};
 
   // References: the pelvis at the start pose, upright; feet where they start; half the weight per foot.
   // The pelvis pose is held in the support frame of the two soles (wbc/support_frame.hpp): it
@@ -620,6 +629,52 @@ int run(const Options& opt) {
         cmd.v_des[i] = va + a * dt;
         cmd.kp[i] = kp[i];
         cmd.kd[i] = kd[i];
+      }
+      // --swing-pd KP,KD (Fig. 5's SPIK): the swing leg's drives track joint references of the swing
+      // trajectory: leg IK of the sole reference (Gauss-Newton on the leg's serial DoFs), then the
+      // loops' inverse solver (eq. 8) for the motors; v_des by differencing the targets.
+      if (opt.walk && opt.swing_pd[0] > 0 && !out.fallback) {
+        for (int sd = 0; sd < 2; ++sd) {
+          if (wbc::inContact(lrefs.phase, sd)) {
+            spik_started[sd] = false;
+            continue;
+          }
+          const int f = D::Contacts::frame[std::size_t(sd)], b = D::Frames::body[std::size_t(f)];
+          const SE3& Xf = params.frame_placement[std::size_t(f)];
+          const wbc::FrameReference& fr = ref.frame[std::size_t(f)];
+          Vec<NQ> qi = q;
+          std::array<int, 6> legv{};
+          int nl = 0;
+          for (int k = 6; k < NV && nl < 6; ++k)
+            if (Tree::vSupports(k, b) && Tree::mechanisms[std::size_t(Tree::bodyOfV(k))] == Mechanism::Serial) legv[std::size_t(nl++)] = k;
+          if (nl != 6) continue;
+          for (int it = 0; it < 3; ++it) {
+            computeJointJacobians(model, spik_data, qi);
+            const SE3 T = spik_data.oMi[std::size_t(b)] * Xf;
+            Mat<6, NV> Jf;
+            getFrameJacobian(model, spik_data, b, Xf, ReferenceFrame::LocalWorldAligned, Jf);
+            Vector6 e;
+            e << log3(fr.R * T.R.transpose()), fr.p - T.p;
+            Mat<6, 6> Jleg;
+            for (int c = 0; c < 6; ++c) Jleg.col(c) = Jf.col(legv[std::size_t(c)]);
+            const Vector6 dq = (Jleg.transpose() * Jleg + 1e-6 * Mat<6, 6>::Identity()).ldlt().solve(Jleg.transpose() * e);
+            for (int c = 0; c < 6; ++c) qi[Tree::idx_q[std::size_t(Tree::bodyOfV(legv[std::size_t(c)]))]] += dq[c];
+          }
+          if (!solveInversePosition(model, spik_data, loops, spik_ld, qi).ok()) continue;
+          for (int i = 0; i < NA; ++i) {
+            const int iv = Tree::actuated_v[std::size_t(i)], bi = Tree::bodyOfV(iv);
+            if (!Tree::supports(legv[0] == 0 ? 0 : Tree::bodyOfV(legv[0]), bi)) continue;  // not this leg
+            const Scalar qt = qi[Tree::idx_q[std::size_t(bi)]];
+            const Scalar vt = spik_started[sd] ? (qt - spik_prev[sd][i]) / dt : r.v_act[i];
+            spik_prev[sd][i] = qt;
+            const bool motor = Tree::mechanisms[std::size_t(bi)] == Mechanism::Parallel;
+            cmd.q_des[i] = qt;
+            cmd.v_des[i] = vt;
+            cmd.kp[i] = motor ? opt.swing_pd[0] / 3 : opt.swing_pd[0];
+            cmd.kd[i] = motor ? opt.swing_pd[1] / 3 : opt.swing_pd[1];
+          }
+          spik_started[sd] = true;
+        }
       }
     }
     if (safety.engaged() && t_safe < 0) t_safe = t;

@@ -33,6 +33,7 @@
 #include <spwbc/hardware/hardware.hpp>
 #include <spwbc/locomotion/planner.hpp>
 #include <spwbc/locomotion/srb_model.hpp>
+#include <spwbc/locomotion/swing_spik.hpp>
 #include <spwbc/locomotion/wbc_interface.hpp>
 #include <spwbc/wbc/hold_references.hpp>
 #include <spwbc/wbc/support_frame.hpp>
@@ -639,31 +640,20 @@ int run(const Options& opt) {
             spik_started[sd] = false;
             continue;
           }
-          const int f = D::Contacts::frame[std::size_t(sd)], b = D::Frames::body[std::size_t(f)];
-          const SE3& Xf = params.frame_placement[std::size_t(f)];
-          const wbc::FrameReference& fr = ref.frame[std::size_t(f)];
-          Vec<NQ> qi = q;
-          std::array<int, 6> legv{};
-          int nl = 0;
-          for (int k = 6; k < NV && nl < 6; ++k)
-            if (Tree::vSupports(k, b) && Tree::mechanisms[std::size_t(Tree::bodyOfV(k))] == Mechanism::Serial) legv[std::size_t(nl++)] = k;
-          if (nl != 6) continue;
-          for (int it = 0; it < 3; ++it) {
-            computeJointJacobians(model, spik_data, qi);
-            const SE3 T = spik_data.oMi[std::size_t(b)] * Xf;
-            Mat<6, NV> Jf;
-            getFrameJacobian(model, spik_data, b, Xf, ReferenceFrame::LocalWorldAligned, Jf);
-            Vector6 e;
-            e << log3(fr.R * T.R.transpose()), fr.p - T.p;
-            Mat<6, 6> Jleg;
-            for (int c = 0; c < 6; ++c) Jleg.col(c) = Jf.col(legv[std::size_t(c)]);
-            const Vector6 dq = (Jleg.transpose() * Jleg + 1e-6 * Mat<6, 6>::Identity()).ldlt().solve(Jleg.transpose() * e);
-            for (int c = 0; c < 6; ++c) qi[Tree::idx_q[std::size_t(Tree::bodyOfV(legv[std::size_t(c)]))]] += dq[c];
-          }
-          if (!solveInversePosition(model, spik_data, loops, spik_ld, qi).ok()) continue;
+          const int f = D::Contacts::frame[std::size_t(sd)];
+          Vec<NQ> qi;
+          const bool ok = sd == 0 ? locomotion::swingLegReferences<Loops, R::foot_body[0]>(
+                                        model, spik_data, loops, spik_ld, q, params.frame_placement[std::size_t(f)],
+                                        ref.frame[std::size_t(f)], qi).ok
+                                  : locomotion::swingLegReferences<Loops, R::foot_body[1]>(
+                                        model, spik_data, loops, spik_ld, q, params.frame_placement[std::size_t(f)],
+                                        ref.frame[std::size_t(f)], qi).ok;
+          if (!ok) continue;
+          static constexpr int leg_root[2] = {Tree::bodyOfV(locomotion::legDofs<Tree, R::foot_body[0]>()[0]),
+                                              Tree::bodyOfV(locomotion::legDofs<Tree, R::foot_body[1]>()[0])};
           for (int i = 0; i < NA; ++i) {
             const int iv = Tree::actuated_v[std::size_t(i)], bi = Tree::bodyOfV(iv);
-            if (!Tree::supports(legv[0] == 0 ? 0 : Tree::bodyOfV(legv[0]), bi)) continue;  // not this leg
+            if (!Tree::supports(leg_root[sd], bi)) continue;  // not this leg
             const Scalar qt = qi[Tree::idx_q[std::size_t(bi)]];
             const Scalar vt = spik_started[sd] ? (qt - spik_prev[sd][i]) / dt : r.v_act[i];
             spik_prev[sd][i] = qt;

@@ -378,8 +378,9 @@ int run(const Options& opt) {
   hardware::StateUpdateOptions su_opt;
   su_opt.base_from_ground_truth = opt.ground_truth;
   long est_not_ok = 0;
-  double est_v_err2 = 0, est_tilt_err2 = 0;
+  double est_v_err2 = 0, est_tilt_err2 = 0, est_z_err2 = 0;
   long est_n = 0;
+  Vector3 est_drift = Vector3::Zero();  // last (estimate - truth) of x, y and yaw
 
   auto ctrl = sim::makeController<R>(opt.controller.c_str(), model, loops, params);
   if (!ctrl) {
@@ -530,6 +531,10 @@ int run(const Options& opt) {
         est_v_err2 += (ekf.velocity() - Rt * truth.base_twist.template tail<3>()).squaredNorm();
         const Vector3 zt = Rt.col(2), ze = ekf.rotation().col(2);
         est_tilt_err2 += std::pow(std::atan2(zt.cross(ze).norm(), zt.dot(ze)), 2);
+        est_z_err2 += std::pow(ekf.position().z() - truth.base_pose[2], 2);
+        const Matrix3 Re = ekf.rotation();
+        est_drift << ekf.position().x() - truth.base_pose[0], ekf.position().y() - truth.base_pose[1],
+            std::remainder(std::atan2(Re(1, 0), Re(0, 0)) - std::atan2(Rt(1, 0), Rt(0, 0)), 2 * kPi);
         ++est_n;
       }
       if (!su.ok()) {
@@ -824,9 +829,11 @@ int run(const Options& opt) {
                 hardware::to_string(safety.lastReadingFault().status), safety.lastReadingFault().joint);
   if (opt.ground_truth) std::printf("state                  ground truth of the simulator (--ground-truth)\n");
   else std::printf("state estimate         Bloesch EKF on simulated IMU + encoders: base velocity RMSE %.4f m/s, tilt "
-                   "RMSE %.3f deg, %ld ticks with an estimator failure\n",
+                   "RMSE %.3f deg, height RMSE %.1f mm, %ld ticks with an estimator failure; at the end x-y drift "
+                   "%.1f mm, yaw drift %.2f deg\n",
                    est_n ? std::sqrt(est_v_err2 / double(est_n)) : 0.0, est_n ? std::sqrt(est_tilt_err2 / double(est_n)) * 180 / kPi : 0.0,
-                   est_not_ok);
+                   est_n ? 1e3 * std::sqrt(est_z_err2 / double(est_n)) : 0.0, est_not_ok,
+                   1e3 * est_drift.head<2>().norm(), est_drift.z() * 180 / kPi);
   std::printf("controller tick        median %.0f us, p99 %.0f us, max %.0f us over %zu ticks "
               "(wall clock, std::chrono::steady_clock, shared machine)\n",
               med, p99, mx, tick_us.size());

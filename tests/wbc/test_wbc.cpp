@@ -112,14 +112,8 @@ TEST(Wbc, RdKeepsEq14OnlyWhereTheLoopForcesReach) {
   // an SVD, and the analytic one: each rod's closure point lies on the rod's axis (its -z), so the
   // rod spinning about it (the rod joint's z DoF) is the only motion the closures do not see.
   static WbcFixture f;
-  constexpr auto pp = [] {
-    std::array<int, 12> r{};
-    int n = 0;
-    for (int p : BipedTree::passive_v)
-      for (int k : BipedTree::parallel_v)
-        if (p == k) r[std::size_t(n++)] = p;
-    return r;
-  }();
+  constexpr auto pp = BipedTree::passive_parallel_v;
+  static_assert(pp.size() == 12);
   int checked = 0;
   for (int trial = 0; trial < 10; ++trial) {
     Vec<39> q;

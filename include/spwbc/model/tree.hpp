@@ -68,7 +68,7 @@ constexpr bool topologicallyOrdered(const std::array<int, N>& parents) {
   return true;
 }
 /// Categories of a body's joint, used to build the selection index tables.
-enum class DofClass : std::uint8_t { Base, Actuated, Passive, Serial, Parallel, BaseOrSerial };
+enum class DofClass : std::uint8_t { Base, Actuated, Passive, Serial, Parallel, PassiveParallel, BaseOrSerial };
 constexpr bool inClass(JointKind k, Actuation a, Mechanism m, DofClass c) {
   const bool base = k == JointKind::FreeFlyer;
   switch (c) {
@@ -77,6 +77,7 @@ constexpr bool inClass(JointKind k, Actuation a, Mechanism m, DofClass c) {
     case DofClass::Passive: return !base && a == Actuation::Passive;
     case DofClass::Serial: return !base && m == Mechanism::Serial;
     case DofClass::Parallel: return !base && m == Mechanism::Parallel;
+    case DofClass::PassiveParallel: return !base && a == Actuation::Passive && m == Mechanism::Parallel;
     case DofClass::BaseOrSerial: return base || m == Mechanism::Serial;
   }
   return false;
@@ -159,6 +160,8 @@ struct Tree {
   static constexpr int NV_PASSIVE = detail::countV(nvs, kinds, actuations, mechanisms, detail::DofClass::Passive);
   static constexpr int NV_SERIAL = detail::countV(nvs, kinds, actuations, mechanisms, detail::DofClass::Serial);
   static constexpr int NV_PARALLEL = detail::countV(nvs, kinds, actuations, mechanisms, detail::DofClass::Parallel);
+  static constexpr int NV_PASSIVE_PARALLEL =
+      detail::countV(nvs, kinds, actuations, mechanisms, detail::DofClass::PassiveParallel);
   static constexpr int NV_JOINTS = NV - NV_BASE;  ///< n_j: all non-base DoFs
   static_assert(NV_BASE == 0 || (kinds[0] == JointKind::FreeFlyer && NV_BASE == 6),
                 "a free-flyer may only be the root body 0");
@@ -176,6 +179,9 @@ struct Tree {
       detail::indicesV<NV_SERIAL>(nvs, idx_v, kinds, actuations, mechanisms, detail::DofClass::Serial);
   static constexpr std::array<int, NV_PARALLEL> parallel_v =
       detail::indicesV<NV_PARALLEL>(nvs, idx_v, kinds, actuations, mechanisms, detail::DofClass::Parallel);
+  /// Passive DoFs of the parallel mechanisms (rods, ball joints): no acceleration variable in RD-WBC.
+  static constexpr std::array<int, NV_PASSIVE_PARALLEL> passive_parallel_v =
+      detail::indicesV<NV_PASSIVE_PARALLEL>(nvs, idx_v, kinds, actuations, mechanisms, detail::DofClass::PassiveParallel);
   /// Floating base followed by the serial joints: the RD-WBC acceleration variables v̇_bs (Sec. IV-C).
   static constexpr std::array<int, NV_BASE + NV_SERIAL> base_serial_v =
       detail::indicesV<NV_BASE + NV_SERIAL>(nvs, idx_v, kinds, actuations, mechanisms, detail::DofClass::BaseOrSerial);

@@ -53,7 +53,7 @@ using BipedData = Data<BipedTree>;
 
 static_assert(BipedTree::NV == 34 && BipedTree::NQ == 39 && BipedTree::NB == 21);
 static_assert(BipedTree::NV_ACTUATED == 12 && BipedTree::NV_PASSIVE == 16);
-static_assert(BipedTree::NV_SERIAL == 12 && BipedTree::NV_PARALLEL == 16);
+static_assert(BipedTree::NV_SERIAL == 12 && BipedTree::NV_PARALLEL == 16 && BipedTree::NV_PASSIVE_PARALLEL == 12);
 
 /// Body indices of the reference biped.
 struct BipedBodies {

@@ -222,22 +222,7 @@ class Wbc {
 
   /// RD: the passive parallel DoFs (no acceleration variable) and the basis of the rows of eq. 14
   /// kept there (wbc/loop_reachable_rows.hpp), computed per tick from J_l.
-  static constexpr int NPP = [] {
-    int n = 0;
-    if (F == Formulation::RD)
-      for (int p : PTree::passive_v)
-        for (int k : PTree::parallel_v) n += p == k;
-    return n;
-  }();
-  static constexpr std::array<int, std::size_t(NPP)> passive_parallel_v_ = [] {
-    std::array<int, std::size_t(NPP)> r{};
-    int n = 0;
-    if (F == Formulation::RD)
-      for (int p : PTree::passive_v)
-        for (int k : PTree::parallel_v)
-          if (p == k) r[std::size_t(n++)] = p;
-    return r;
-  }();
+  static constexpr int NPP = F == Formulation::RD ? PTree::NV_PASSIVE_PARALLEL : 0;
   Mat<NPP, NPP> Bpp_ = Mat<NPP, NPP>::Zero();
   int rpp_ = 0;
 
@@ -299,7 +284,7 @@ void Wbc<D, F, Stack>::computeKinematics(const Vec<NQ>& q, const Vec<NV>& v) {
       computeLoopJacobian(*pmodel_, data, loops_, loop_data);  // data.oMi / data.J at q (crba)
       kin.Jl = loop_data.J;
       if constexpr (NPP > 0)
-        rpp_ = detail::loopReachableBasis(kin.Jl.data(), PLoops::NC, passive_parallel_v_.data(), NPP,
+        rpp_ = detail::loopReachableBasis(kin.Jl.data(), PLoops::NC, PTree::passive_parallel_v.data(), NPP,
                                           Bpp_.data());
     }
     if constexpr (F == Formulation::FD) computeJdt();
@@ -401,7 +386,7 @@ TaskContext Wbc<D, F, Stack>::tickContext(const Refs& ref) const {
   c.passive_v = PTree::passive_v.data();
   c.npp = NPP;
   c.rpp = rpp_;
-  c.passive_parallel_v = passive_parallel_v_.data();
+  c.passive_parallel_v = PTree::passive_parallel_v.data();
   c.Bpp = Bpp_.data();
   c.idx_q = PTree::idx_q.data();
   c.idx_v = PTree::idx_v.data();

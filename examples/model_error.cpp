@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
   static BipedData d, dm;
   static BipedLoopData ld;
   static wbc::TorqueConversion<BipedTree, BipedLoops::NC> conv;
-  constexpr int NA = BipedTree::NV_ACTUATED;
+  constexpr int NA = BipedTree::NV_ACTUATED, NV = BipedTree::NV;
   const Vec<NA> lim = Vec<NA>::Constant(1e4);  // the unconstrained eq. 10: the model error, not the limits
   wbc::ModelErrorMetrics<NA> all, phase[4];
   long used = 0, not_ok = 0;
@@ -62,24 +62,24 @@ int main(int argc, char** argv) {
       ++not_ok;
       continue;
     }
-    Vec<34> e = rnea(model, d, t.q, t.v, out.vdot);
+    Vec<NV> e = rnea(model, d, t.q, t.v, out.vdot);
     computeJointJacobians(model, d, t.q);
     for (int c = 0; c < BipedDescription::Contacts::N; ++c) {
       const int f = BipedDescription::Contacts::frame[std::size_t(c)];
-      Mat<6, 34> Jc;
+      Mat<6, NV> Jc;
       getFrameJacobian(model, d, BipedDescription::Frames::body[std::size_t(f)], params.frame_placement[std::size_t(f)],
                        ReferenceFrame::LocalWorldAligned, Jc);
       e -= Jc.transpose() * out.wrench[std::size_t(c)];
     }
-    const Vec<34> mech = rnea(pm, dm, t.q, t.v, out.vdot);
-    const Vec<34> mech_simplified = nonLinearEffects(pm, dm, t.q, t.v);
-    Vec<34> taud = e - mech;
+    const Vec<NV> mech = rnea(pm, dm, t.q, t.v, out.vdot);
+    const Vec<NV> mech_simplified = nonLinearEffects(pm, dm, t.q, t.v);
+    Vec<NV> taud = e - mech;
     for (int kk : BipedTree::parallel_v) taud[kk] = 0;
     computeLoopJacobian(model, d, loops, ld);
     Vec<NA> tf, ts, rates;
-    if (conv.solve(Vec<34>(taud + mech), ld.J, -lim, lim) != qp::QpStatus::Optimal) continue;
+    if (conv.solve(Vec<NV>(taud + mech), ld.J, -lim, lim) != qp::QpStatus::Optimal) continue;
     tf = conv.tau;
-    if (conv.solve(Vec<34>(taud + mech_simplified), ld.J, -lim, lim) != qp::QpStatus::Optimal) continue;
+    if (conv.solve(Vec<NV>(taud + mech_simplified), ld.J, -lim, lim) != qp::QpStatus::Optimal) continue;
     ts = conv.tau;
     for (int i = 0; i < NA; ++i) rates[i] = t.v[BipedTree::actuated_v[std::size_t(i)]];
     all.add(tf, ts, rates);

@@ -1,9 +1,11 @@
 #!/usr/bin/env python3
-"""Plots the estimator's recorded MuJoCo run (tests/estimation/test_estimation_mujoco writes
-build/estimation_mujoco_<imu>.csv): estimated vs true base velocity, roll / pitch and height, and
-the drift of the unobservable x, y and yaw.
+"""Plots an estimator run against MuJoCo's ground truth: estimated vs true base velocity, roll /
+pitch and height, and the drift of the unobservable x, y and yaw. The CSV comes from
+tests/estimation/test_estimation_mujoco (build/estimation_mujoco_<imu>.csv) or from biped_sim --out
+(<dir>/<controller>_estimate.csv); NAME (default estimation_mujoco) and TITLE are optional.
 
     /usr/bin/python3 scripts/plot_estimation.py build/estimation_mujoco_integrated.csv docs/img
+    /usr/bin/python3 scripts/plot_estimation.py /tmp/walk/rd_estimate.csv docs/img estimation_walk "walking"
 """
 import csv
 import math
@@ -54,9 +56,11 @@ def main():
     for a in ax:
         a.grid(alpha=0.3)
         a.legend(fontsize=7, ncol=3, loc="upper right")
-    ax[0].set_title("EKF (IMU + leg kinematics) on simulated sensors vs MuJoCo ground truth; pushes at 2 s and 4 s")
+    name = sys.argv[3] if len(sys.argv) > 3 else "estimation_mujoco"
+    title = sys.argv[4] if len(sys.argv) > 4 else "pushes at 2 s and 4 s"
+    ax[0].set_title(f"EKF (IMU + leg kinematics) on simulated sensors vs MuJoCo ground truth; {title}")
     fig.tight_layout()
-    path = os.path.join(out, "estimation_mujoco.png")
+    path = os.path.join(out, name + ".png")
     fig.savefig(path, dpi=110)
     print(path)
     return 0

@@ -22,22 +22,24 @@ target_link_libraries(biped_sim PRIVATE spwbc_sim)
 target_compile_options(biped_sim PRIVATE ${SPWBC_WARNINGS})
 
 # A few seconds of simulation (standing, one sway period, one sagittal push): exit code 0 = the
-# robot stayed up. Label `mujoco` (needs MuJoCo, like tests/mujoco).
+# robot stayed up and (--check-estimate) the state estimator's errors against MuJoCo's free joint
+# stayed within docs/estimation.md's bounds. Label `mujoco` (needs MuJoCo, like tests/mujoco).
 if(SPWBC_BUILD_TESTS)
   foreach(_ctrl rd fd dmc)
-    add_test(NAME biped_sim_quick_${_ctrl} COMMAND biped_sim --quick --controller ${_ctrl})
+    add_test(NAME biped_sim_quick_${_ctrl} COMMAND biped_sim --quick --check-estimate --controller ${_ctrl})
     set_tests_properties(biped_sim_quick_${_ctrl} PROPERTIES LABELS mujoco TIMEOUT 300)
-    add_test(NAME humanoid_sim_quick_${_ctrl} COMMAND biped_sim --robot humanoid --quick --controller ${_ctrl})
+    add_test(NAME humanoid_sim_quick_${_ctrl} COMMAND biped_sim --robot humanoid --quick --check-estimate --controller ${_ctrl})
     set_tests_properties(humanoid_sim_quick_${_ctrl} PROPERTIES LABELS mujoco TIMEOUT 300)
-    add_test(NAME humanoid_walk_quick_${_ctrl} COMMAND biped_sim --robot humanoid --walk --quick --controller ${_ctrl})
+    add_test(NAME humanoid_walk_quick_${_ctrl} COMMAND biped_sim --robot humanoid --walk --quick --check-estimate --controller ${_ctrl})
     set_tests_properties(humanoid_walk_quick_${_ctrl} PROPERTIES LABELS mujoco TIMEOUT 300)
     # Compute delay (docs/simulation.md): the quick scenario with commands reaching the drives
     # after 4 x the measured tick time; exit code 0 = stayed up.
     add_test(NAME biped_sim_delay_${_ctrl} COMMAND biped_sim --quick --compute-delay 4 --controller ${_ctrl})
     set_tests_properties(biped_sim_delay_${_ctrl} PROPERTIES LABELS mujoco TIMEOUT 300)
     # Walking (docs/locomotion.md): 0.5 m/s for 3.5 s on the state estimator; exit code 0 = stayed
-    # up and the mean forward speed of the second half is within 30 % of the command.
-    add_test(NAME biped_walk_quick_${_ctrl} COMMAND biped_sim --walk --quick --controller ${_ctrl})
+    # up, the mean forward speed of the second half is within 30 % of the command and the estimate
+    # within its bounds (--check-estimate).
+    add_test(NAME biped_walk_quick_${_ctrl} COMMAND biped_sim --walk --quick --check-estimate --controller ${_ctrl})
     set_tests_properties(biped_walk_quick_${_ctrl} PROPERTIES LABELS mujoco TIMEOUT 300)
     # The soak (docs/reliability.md): 15 simulated minutes of standing after the Fig. 7 pushes and
     # the 20 drops, on the state estimator; exit code 0 = stayed up. Several minutes of CPU each, so

@@ -43,6 +43,7 @@
 #include "../state_record.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -88,6 +89,8 @@ struct Options {
   Scalar compute_delay = 0;       // > 0: each tick's command takes effect after its measured tick time × this factor
   Scalar contact_height = 0;      // [m] > 0: a swing sole lower than this counts as touched down (0: schedule only)
   Scalar swing_pd[2] = {300, 10};  // drive PD of the swing leg on SPIK references of the swing trajectory (0: off)
+  Scalar ground_prior = 1e-2;      // [m] σ of the estimator's flat-ground prior (0: off)
+  bool check_estimate = false;     // exit code 4 if the estimate's errors exceed the bounds of docs/estimation.md
 };
 
 /// The commanded forward speed of --walk: piecewise constant segments (the planner ramps them at
@@ -265,6 +268,8 @@ bool parse(int argc, char** argv, Options& o) {
     else if (a == "--no-disturbances") o.disturbances = false;
     else if (a == "--quick") o.quick = true;
     else if (a == "--ground-truth") o.ground_truth = true;
+    else if (a == "--check-estimate") o.check_estimate = true;
+    else if (a == "--ground-prior") o.ground_prior = std::atof(next("metres"));
     else if (a == "--world-reference") o.world_reference = true;
     else if (a == "--drop-height") o.drop_height = std::atof(next("metres"));
     else if (a == "--walk") o.walk = true;
@@ -296,7 +301,7 @@ bool parse(int argc, char** argv, Options& o) {
     }
     else if (a == "-h" || a == "--help") {
       std::puts("biped_sim [--robot biped|humanoid] [--controller rd|fd|dmc] [--duration S] [--out DIR] [--no-disturbances] [--quick]\n"
-                "          [--ground-truth] [--world-reference] [--record FILE]\n"
+                "          [--ground-truth] [--check-estimate] [--ground-prior SIGMA] [--world-reference] [--record FILE]\n"
                 "          [--walk] [--walk-speed V] [--yaw-rate W] [--lift-height H] [--walk-timing T,TST] [--walk-height DZ]\n"
                 "          [--swing-gains KP_LIN,KD_LIN,KP_ANG,KD_ANG] [--wrench-weight W] [--loop-force-weight W]\n"
                 "          [--contact-height H] [--compute-delay F] [--swing-pd KP,KD]\n"
@@ -364,6 +369,7 @@ int run(const Options& opt) {
   estimation::EkfSettings es;
   es.acc_noise = sensors.options().acc.sigma * std::sqrt(robot.period());
   es.gyro_noise = sensors.options().gyro.sigma * std::sqrt(robot.period());
+  es.ground_height_noise = opt.ground_prior;  // the floor is flat: stance soles at the start height (docs/estimation.md)
   static estimation::BloeschEkf<2> ekf(es);
   static estimation::FootKinematicsData<Loops> fkd;
   estimation::ContactDetector<2> contacts;
@@ -381,6 +387,9 @@ int run(const Options& opt) {
   double est_v_err2 = 0, est_tilt_err2 = 0, est_z_err2 = 0;
   long est_n = 0;
   Vector3 est_drift = Vector3::Zero();  // last (estimate - truth) of x, y and yaw
+  // --out: the estimate beside the truth per tick, in the columns of test_estimation_mujoco's CSV
+  // (scripts/plot_estimation.py plots either).
+  std::vector<std::array<float, 15>> est_log;
 
   auto ctrl = sim::makeController<R>(opt.controller.c_str(), model, loops, params);
   if (!ctrl) {
@@ -465,6 +474,7 @@ int run(const Options& opt) {
   }
 
   const long n_ticks = long(std::lround(sched.end / robot.period()));
+  if (!opt.out_dir.empty() && !opt.ground_truth) est_log.reserve(std::size_t(n_ticks));
   examples::StateRecorder<D> recorder;  // --record: every tick's (q, v, references), for bench_rd_vs_fd --replay
   if (!opt.record.empty() && !recorder.open(opt.record, R::name)) {
     std::fprintf(stderr, "cannot write %s\n", opt.record.c_str());
@@ -536,6 +546,17 @@ int run(const Options& opt) {
         est_drift << ekf.position().x() - truth.base_pose[0], ekf.position().y() - truth.base_pose[1],
             std::remainder(std::atan2(Re(1, 0), Re(0, 0)) - std::atan2(Rt(1, 0), Rt(0, 0)), 2 * kPi);
         ++est_n;
+        if (!opt.out_dir.empty()) {
+          const Vector3 vt = Rt * truth.base_twist.template tail<3>(), ve = ekf.velocity();
+          auto rollPitch = [](const Matrix3& Rm) {
+            return Vec<2>(std::atan2(Rm(2, 1), Rm(2, 2)), std::asin(std::clamp(-Rm(2, 0), Scalar(-1), Scalar(1))));
+          };
+          const Vec<2> rpt = rollPitch(Rt), rpe = rollPitch(Re);
+          est_log.push_back({float(t + dt), float(vt.x()), float(vt.y()), float(vt.z()), float(ve.x()), float(ve.y()),
+                             float(ve.z()), float(rpt.x()), float(rpt.y()), float(rpe.x()), float(rpe.y()),
+                             float(truth.base_pose[2]), float(ekf.position().z()), float(est_drift.head<2>().norm()),
+                             float(est_drift.z())});
+        }
       }
       if (!su.ok()) {
         ++state_failures;
@@ -863,6 +884,19 @@ int run(const Options& opt) {
     const Scalar v_mean = seg_speed_sum[i] / Scalar(seg_speed_n[i]), c = segments[i].speed;
     if (std::abs(v_mean - c) > std::max(0.3 * c, Scalar(0.1))) speed_ok = false;
   }
+  // --check-estimate: the estimator's errors against MuJoCo's free joint over the run within the
+  // aims of docs/estimation.md (velocity RMSE 0.05 m/s, tilt RMSE 0.5 deg, height RMSE 1 cm) and its
+  // unobservable drift within 5 cm (x-y) and 1 deg (yaw); exit code 4 otherwise.
+  bool estimate_ok = true;
+  if (opt.check_estimate) {
+    const double n_est = double(std::max<long>(1, est_n));
+    estimate_ok = !opt.ground_truth && est_n > 0 && est_not_ok == 0 && std::sqrt(est_v_err2 / n_est) <= 0.05 &&
+                  std::sqrt(est_tilt_err2 / n_est) * 180 / kPi <= 0.5 && std::sqrt(est_z_err2 / n_est) <= 0.01 &&
+                  est_drift.head<2>().norm() <= 0.05 && std::abs(est_drift.z()) * 180 / kPi <= 1.0;
+    std::printf("estimate check         %s (velocity RMSE <= 0.05 m/s, tilt RMSE <= 0.5 deg, height RMSE <= 10 mm, "
+                "x-y drift <= 50 mm, |yaw drift| <= 1 deg, no estimator failure)\n",
+                estimate_ok ? "passed" : "FAILED");
+  }
   if (!speed_ok) std::printf("speed tracking         FAILED: a segment's mean speed is off its command by more than 30 %% (0.1 m/s standing)\n");
   for (EventKind kind : {EventKind::Sagittal, EventKind::Coronal, EventKind::Drop}) {
     int n = 0;
@@ -950,9 +984,19 @@ int run(const Options& opt) {
         }
       std::fclose(f);
     }
-    std::printf("logs: %s_{log,events,summary}.csv, %s/limits.csv\n", base.c_str(), opt.out_dir.c_str());
+    if (!est_log.empty())
+      if (FILE* f = std::fopen((base + "_estimate.csv").c_str(), "w")) {
+        std::fprintf(f, "t,vx,vy,vz,vx_est,vy_est,vz_est,roll,pitch,roll_est,pitch_est,z,z_est,xy_drift,yaw_drift\n");
+        for (const auto& row : est_log) {
+          for (std::size_t c = 0; c < row.size(); ++c) std::fprintf(f, c ? ",%.7g" : "%.4f", double(row[c]));
+          std::fprintf(f, "\n");
+        }
+        std::fclose(f);
+      }
+    std::printf("logs: %s_{log,events,summary%s}.csv, %s/limits.csv\n", base.c_str(), est_log.empty() ? "" : ",estimate",
+                opt.out_dir.c_str());
   }
-  return fell ? 1 : (speed_ok ? 0 : 3);
+  return fell ? 1 : (!speed_ok ? 3 : (!estimate_ok ? 4 : 0));
 }
 
 }  // namespace

@@ -79,7 +79,7 @@ TEST(EstimationJacobians, PredictionJacobianMatchesFiniteDifferences) {
     }
     worst.add((F - fd).cwiseAbs().maxCoeff());
   }
-  EXPECT_LT(worst.value(), 1e-7);  // measured 1.5e-9
+  EXPECT_LT(worst.value(), 1e-8);  // measured 5e-10
 }
 
 TEST(EstimationJacobians, MeasurementJacobianMatchesFiniteDifferences) {
@@ -100,7 +100,7 @@ TEST(EstimationJacobians, MeasurementJacobianMatchesFiniteDifferences) {
       worst.add((H - fd).cwiseAbs().maxCoeff());
     }
   }
-  EXPECT_LT(worst.value(), 1e-8);  // measured 1e-10
+  EXPECT_LT(worst.value(), 1e-8);  // measured 2e-10
 }
 
 // The foot measurement of the reference biped through its ankle loops: s against the sole centre
@@ -281,8 +281,8 @@ TEST(EstimationSynthetic, ConvergesToTheTruth) {
   // (measured 50 of 40000 = 0.125 %); an over-confident covariance would reject far more.
   std::printf("rejected %d of %d innovations\n", rejected, updates);
   EXPECT_LT(rejected, updates / 200);
-  // Measured (seed 20250101) over [5, 20] s: v RMSE 1.6e-3 m/s, tilt RMSE 0.066 deg, z RMSE
-  // 0.52 mm, |bg err| 1.2e-4 rad/s, |ba err| 0.010 m/s², xy drift 0.4 mm, yaw drift 0.10 deg.
+  // Measured (seed 20250101) over [5, 20] s: v RMSE 1.6e-3 m/s, tilt RMSE 0.076 deg, z RMSE
+  // 0.66 mm, |bg err| 1.5e-4 rad/s, |ba err| 0.012 m/s², xy drift 0.4 mm, yaw drift 0.11 deg.
   EXPECT_LT(e.v_rmse, 0.01);
   EXPECT_LT(e.tilt_rmse * kDeg, 0.3);
   EXPECT_LT(e.z_rmse, 3e-3);
@@ -314,8 +314,8 @@ TEST(EstimationSynthetic, SlippingFootIsRejected) {
   // foot state follows the foot to where it now stands.
   EXPECT_GE(rejected, 2);
   const Vector3 new_foot = run.feet[1] + Vector3(0.03, 0, 0);
-  EXPECT_LT((ekf.footPosition(1) - new_foot).norm(), 5e-3);  // measured 1.2 mm (incl. the xy drift)
-  // Over the 4 s from the slip on: measured v max 0.0033 m/s, tilt max 0.11 deg, z max 0.7 mm.
+  EXPECT_LT((ekf.footPosition(1) - new_foot).norm(), 5e-3);  // incl. the xy drift
+  // Over the 4 s from the slip on: measured v max 0.0035 m/s, tilt max 0.13 deg, z max 0.8 mm.
   EXPECT_LT(e.v_max, 0.02);
   EXPECT_LT(e.tilt_max * kDeg, 0.5);
   EXPECT_LT(e.z_max, 5e-3);
@@ -327,12 +327,50 @@ TEST(EstimationSynthetic, SlippingFootIsRejected) {
   Ekf ekf2(s2);
   const RunErrors e2 = simulate(run2, ekf2, 12.0, t_slip, slip, noRecord);
   print("no gate", e2);
-  EXPECT_GT(e2.v_max, 5 * e.v_max);  // measured 0.072 vs 0.0033 m/s
+  EXPECT_GT(e2.v_max, 5 * e.v_max);  // measured 0.075 vs 0.0035 m/s
 }
 
 // Dropouts: 20 ms of NaN IMU readings (predict: InvalidInput, state kept, the time is caught up at
 // the next valid reading) and 50 ms of NaN kinematics (update: InvalidInput). The estimate stays
 // finite and is back within the converged bounds afterwards.
+// Stepping in place: the feet take turns in the air (0.1 s every 0.4 s) and touch down where they
+// were, and for 30 ms after each touchdown the kinematics read the sole 5 mm low (a foot that lands
+// on its heel edge before it rolls flat). Each re-anchoring then inherits a height error, and the
+// height (observable only relative to the contact points) walks away; the flat-ground prior
+// (EkfSettings::ground_height_noise) measures every stance foot at the first foot's height and
+// keeps it. The reference run without the prior must drift, or the test proves nothing.
+TEST(EstimationSynthetic, GroundPriorKeepsTheHeightWhileStepping) {
+  auto stepping = [](long, Scalar t, hardware::ImuReading&, std::array<Vector3, 2>&, std::array<Vector3, 2>& s,
+                     std::array<bool, 2>& contact, bool before) {
+    if (before || t < 1.0) return;
+    for (int i = 0; i < 2; ++i) {
+      const Scalar phase = std::fmod(t - 1.0 + 0.2 * i, 0.4);  // foot i in the air for phase < 0.1
+      contact[std::size_t(i)] = phase >= 0.1;
+      if (phase >= 0.1 && phase < 0.13) s[std::size_t(i)].z() -= 5e-3;
+    }
+  };
+  auto run_with = [&](Scalar ground_sigma) {
+    test::SyntheticRun run;
+    EkfSettings es = syntheticSettings(run);
+    es.ground_height_noise = ground_sigma;
+    Ekf ekf(es);
+    const RunErrors e = simulate(run, ekf, 20.0, 1.0, stepping, noRecord);
+    return std::pair{e, ekf.position().z() - run.position(20.0).z()};
+  };
+  const auto [without, dz_without] = run_with(0.0);
+  const auto [with, dz_with] = run_with(5e-3);
+  print("no prior", without);
+  print("prior", with);
+  std::printf("height error at 20 s: %.2f mm without the prior, %.2f mm with it\n", 1e3 * dz_without, 1e3 * dz_with);
+  // Measured over [1, 20] s: height RMSE 1.13 mm (max 2.13) without the prior, 0.27 mm (max 0.75)
+  // with it; the error at 20 s −0.78 / 0.20 mm. Velocity and tilt as in the converged run.
+  EXPECT_GT(without.z_rmse, 3 * with.z_rmse);
+  EXPECT_LT(with.z_rmse, 1e-3);
+  EXPECT_LT(std::abs(dz_with), 1e-3);
+  EXPECT_LT(with.tilt_rmse * kDeg, 0.3);
+  EXPECT_LT(with.v_rmse, 0.01);
+}
+
 TEST(EstimationSynthetic, NaNDropoutsAreSkippedAndRecovered) {
   auto dropout = [&](long k, Scalar, hardware::ImuReading& imu, std::array<Vector3, 2>&, std::array<Vector3, 2>& s,
                      std::array<bool, 2>&, bool before) {

@@ -213,9 +213,9 @@ MujocoErrors runStandingWithPushes(sim::ImuModel imu_model, const std::string& c
 }
 
 // Targets: base velocity RMSE ≤ 0.05 m/s, roll / pitch RMSE ≤ 0.5 deg, height RMSE ≤ 1 cm. Measured
-// (6 s, two 10 N·s pushes; Release, seed 1): integrated IMU v 0.0037 m/s, roll/pitch 0.13 deg, z
-// 2.0 mm, yaw drift 0.17 deg; instantaneous IMU v 0.0041 m/s, 0.12 deg, 1.9 mm. The bounds below
-// sit at 3-5x of these. The right foot lifts for ~0.2 s after the coronal push (188 foot updates
+// (6 s, two 10 N·s pushes; Release, seed 1): integrated IMU v 0.0036 m/s, roll/pitch 0.11 deg, z
+// 1.6 mm, yaw drift 0.37 deg; instantaneous IMU v 0.0037 m/s, 0.11 deg, 1.6 mm, 0.42 deg. The
+// bounds below sit at 4-8x of these. The right foot lifts for ~0.2 s after the coronal push (188 foot updates
 // without contact): with the contact flag forced on instead, the yaw drifted by 11 deg.
 void expectWithinBounds(const MujocoErrors& e) {
   ASSERT_FALSE(e.fell);
@@ -224,7 +224,7 @@ void expectWithinBounds(const MujocoErrors& e) {
   EXPECT_LT(e.v_rmse, 0.02);
   EXPECT_LT(e.tilt_rmse * kDeg, 0.5);
   EXPECT_LT(e.z_rmse, 0.01);
-  EXPECT_LT(e.yaw_drift * kDeg, 3.0);  // unobservable: drifts with the gyro-bias error; measured 1.10 deg under the generic WBC
+  EXPECT_LT(e.yaw_drift * kDeg, 3.0);  // unobservable: drifts with the gyro-bias error; measured 0.37 / 0.42 deg
   EXPECT_LT(e.xy_drift, 0.01);         // unobservable
 }
 

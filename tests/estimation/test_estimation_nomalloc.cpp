@@ -1,6 +1,6 @@
 // No heap in one estimator tick: the kinematic foot measurement through the loops, the IMU
 // prediction, both foot updates (fused, rejected, anchored, no contact), the failure paths (NaN
-// IMU, NaN kinematics, divergence) and writeBase.
+// IMU, NaN kinematics, divergence), the flat-ground prior and writeBase.
 #include <gtest/gtest.h>
 
 #include <spwbc/estimation/estimation.hpp>
@@ -29,6 +29,7 @@ TEST(EstimationNoMalloc, PredictUpdateAndFootKinematics) {
   const Vec<12> sigma = Vec<12>::Constant(1e-4);
   std::array<Vector3, 2> s;
   std::array<Mat<3, 12>, 2> J;
+  ekf.settings().ground_height_noise = 0.01;  // foot 1 lifts at k = 20: the prior's height, then its updates
   ASSERT_EQ(ekf.initialize(q.head<3>(), Matrix3::Identity()), EstimatorStatus::Ok);
   hardware::ImuReading imu;
   imu.acc = Vector3(0.01, -0.02, 9.81);
@@ -55,6 +56,7 @@ TEST(EstimationNoMalloc, PredictUpdateAndFootKinematics) {
     allocs = scope.allocations();
   }
   EXPECT_EQ(allocs, 0);
+  EXPECT_TRUE(ekf.groundHeightSet());
   EXPECT_GT(ok, 100);
   EXPECT_TRUE(ekf.state().allFinite());
 }

@@ -8,8 +8,14 @@
 /// State x = (p, v, R, d_1..d_NF, b_a, b_g):
 ///   p, v  base (IMU) origin position and velocity, world;     R  world ← base orientation;
 ///   d_i   contact point of foot i (sole centre), world;        b_a, b_g  accelerometer / gyro biases.
-/// Error state δx (N = 15 + 3 NF), order [δp, δv, δθ, δd_1..δd_NF, δb_a, δb_g], with
-///   p = p̂ + δp, v = v̂ + δv, R = Exp(δθ) R̂ (world-frame orientation error), d_i = d̂_i + δd_i, b = b̂ + δb.
+/// Error state ξ (N = 15 + 3 NF), order [ξp, ξv, ξθ, ξd_1..ξd_NF, δb_a, δb_g], in the right-invariant
+/// chart of the extended pose (R, v, p, d) (Barrau & Bonnabel; Hartley et al. 2020):
+///   R = Exp(ξθ) R̂,  v = Exp(ξθ) v̂ + ξv,  p = Exp(ξθ) p̂ + ξp,  d_i = Exp(ξθ) d̂_i + ξd_i,  b = b̂ + δb.
+/// In this chart the unobservable directions (a rotation of everything about gravity, a translation
+/// of everything) are the constant vectors ξθ = α e_z and ξp = ξd_i = t, whatever x̂ is, and every
+/// F and H below maps them to themselves / to zero. The filter therefore gains no information on
+/// yaw or absolute position from its own linearisation (an EKF in the additive chart δv = v − v̂
+/// does: a push's horizontal acceleration made a velocity innovation move the yaw by degrees).
 ///
 /// Prediction (IMU: specific force f̃, angular rate ω̃, base frame), u = f̃ − b̂_a, w = ω̃ − b̂_g,
 /// a = R̂ u + g (eq. (29)-(33) of Bloesch, first-order hold of the IMU over dt):
@@ -17,7 +23,7 @@
 /// and P⁺ = F P Fᵀ + Q with F its exact Jacobian in the error coordinates (predictionJacobian).
 /// Update of foot i in contact: the leg kinematics measure s_i = Rᵀ (d_i − p) (base frame) with
 /// covariance R_s = J Σ_enc Jᵀ + R_0 (encoder noise through the kinematics Jacobian J = ∂s/∂q_enc);
-///   H = [−R̂ᵀ, 0, R̂ᵀ [d̂_i − p̂]×, …, R̂ᵀ (foot i), …, 0, 0]
+///   H = [−R̂ᵀ, 0, 0, …, R̂ᵀ (foot i), …, 0, 0]
 /// gated by the Mahalanobis distance of the innovation (chi-square, 3 DoF) against foot slip.
 #include <array>
 #include <algorithm>
@@ -60,6 +66,13 @@ struct EkfSettings {
   /// rolling of the sole; larger values trust the kinematics less between touchdowns).
   Vector3 foot_noise = Vector3::Constant(2e-3);
   Scalar kinematics_noise = 1.5e-3;  ///< R_0: kinematic model error of s (sole centre vs contact point) [m]
+  /// Flat-ground prior: every foot in contact is also measured at the height of the ground [m,
+  /// standard deviation]; > 0 makes the base height observable on flat ground (it drifts step by
+  /// step otherwise). The ground's height is the estimated height of the first foot that leaves
+  /// contact after initialize(), at its lift-off (the initial stance has converged by then); the
+  /// prior is off before. 0: off (uneven terrain). Gated at chi-square(1) 99.9 % (10.83), so a step
+  /// onto a kerb is skipped.
+  Scalar ground_height_noise = 0;
   Scalar mahalanobis_gate = 16.27;   ///< chi-square(3) at 99.9 %: innovations beyond it are rejected
   Scalar slip_inflation = 1e-4;      ///< added to the foot's covariance on each rejection [m²]
   int max_rejections = 20;           ///< consecutive rejections of a foot before it is re-anchored
@@ -93,29 +106,32 @@ struct EkfState {
   }
 };
 
-/// x ⊞ δx (error-state injection): p + δp, v + δv, Exp(δθ) R, d + δd, b + δb.
+/// x ⊞ ξ (error-state injection, the right-invariant chart of the file comment): with E = Exp(ξθ),
+/// R = E R̂, v = E v̂ + ξv, p = E p̂ + ξp, d_i = E d̂_i + ξd_i, b = b̂ + δb.
 template <int NF>
 EkfState<NF> retract(const EkfState<NF>& x, const Vec<EkfLayout<NF>::N>& dx) {
   using L = EkfLayout<NF>;
   EkfState<NF> y = x;
-  y.p += dx.template segment<3>(L::P);
-  y.v += dx.template segment<3>(L::V);
-  y.R = exp3(dx.template segment<3>(L::TH)) * x.R;
-  for (int i = 0; i < NF; ++i) y.d[std::size_t(i)] += dx.template segment<3>(L::d(i));
+  const Matrix3 E = exp3(dx.template segment<3>(L::TH));
+  y.R = E * x.R;
+  y.v = E * x.v + dx.template segment<3>(L::V);
+  y.p = E * x.p + dx.template segment<3>(L::P);
+  for (int i = 0; i < NF; ++i) y.d[std::size_t(i)] = E * x.d[std::size_t(i)] + dx.template segment<3>(L::d(i));
   y.ba += dx.template segment<3>(L::BA);
   y.bg += dx.template segment<3>(L::BG);
   return y;
 }
 
-/// y ⊟ x: the error state δx with retract(x, δx) = y.
+/// y ⊟ x: the error state ξ with retract(x, ξ) = y.
 template <int NF>
 Vec<EkfLayout<NF>::N> difference(const EkfState<NF>& x, const EkfState<NF>& y) {
   using L = EkfLayout<NF>;
   Vec<L::N> dx;
-  dx.template segment<3>(L::P) = y.p - x.p;
-  dx.template segment<3>(L::V) = y.v - x.v;
-  dx.template segment<3>(L::TH) = log3(y.R * x.R.transpose());
-  for (int i = 0; i < NF; ++i) dx.template segment<3>(L::d(i)) = y.d[std::size_t(i)] - x.d[std::size_t(i)];
+  const Matrix3 E = y.R * x.R.transpose();
+  dx.template segment<3>(L::TH) = log3(E);
+  dx.template segment<3>(L::V) = y.v - E * x.v;
+  dx.template segment<3>(L::P) = y.p - E * x.p;
+  for (int i = 0; i < NF; ++i) dx.template segment<3>(L::d(i)) = y.d[std::size_t(i)] - E * x.d[std::size_t(i)];
   dx.template segment<3>(L::BA) = y.ba - x.ba;
   dx.template segment<3>(L::BG) = y.bg - x.bg;
   return dx;
@@ -191,12 +207,15 @@ class BloeschEkf {
     return update(i, contact, s, kinematicsCovariance(J, encoder_sigma, settings_.kinematics_noise));
   }
 
-  /// F = ∂(δx⁺)/∂(δx) of predictState at the current state (the exact first-order Jacobian):
-  ///   F_pv = I dt, F_pθ = −½ dt² [R̂u]×, F_pba = −½ dt² R̂, F_vθ = −dt [R̂u]×, F_vba = −dt R̂,
-  ///   F_θbg = −dt R̂⁺ Jr(w dt)   (u = f̃ − b̂_a, w = ω̃ − b̂_g, R̂⁺ = R̂ Exp(w dt)).
+  /// F = ∂ξ⁺/∂ξ of predictState at the current state (the exact first-order Jacobian): identity
+  /// plus F_pv = I dt, F_pθ = ½ dt² [g]×, F_vθ = dt [g]×, F_pba = −½ dt² R̂, F_vba = −dt R̂, and
+  /// with G = −dt R̂⁺ Jr(w dt): F_θbg = G, F_pbg = [p̂⁺]× G, F_vbg = [v̂⁺]× G, F_dbg = [d̂_i]× G
+  /// (u = f̃ − b̂_a, w = ω̃ − b̂_g, R̂⁺ = R̂ Exp(w dt); p̂⁺, v̂⁺ the predicted state). Only the bias
+  /// columns depend on the state, and they are zero in the unobservable directions.
   Cov predictionJacobian(const Vector3& acc, const Vector3& gyro, Scalar dt) const;
 
-  /// H = ∂s_i/∂δx at the current state: −R̂ᵀ (p), R̂ᵀ [d̂_i − p̂]× (θ), R̂ᵀ (d_i).
+  /// H = ∂s_i/∂ξ at the current state: −R̂ᵀ (p), R̂ᵀ (d_i); zero in θ (s_i does not change when
+  /// the base, its velocity and the feet turn together).
   Mat<3, N> measurementJacobian(int i) const;
 
   // --- Results --------------------------------------------------------------------------------
@@ -209,6 +228,9 @@ class BloeschEkf {
   Quaternion quaternion() const { return Quaternion(x_.R).normalized(); }
   const Vector3& angularVelocity() const { return omega_; }  ///< ω̃ − b̂_g of the last prediction, base frame
   const Vector3& footPosition(int i) const { return x_.d[std::size_t(i)]; }
+  /// The flat-ground prior's height, and whether it is set (the first lift-off after initialize()).
+  Scalar groundHeight() const { return ground_z_; }
+  bool groundHeightSet() const { return ground_set_; }
   EstimatorStatus footStatus(int i) const { return foot_[std::size_t(i)].status; }
   const Vector3& innovation(int i) const { return foot_[std::size_t(i)].innovation; }
   Scalar mahalanobis2(int i) const { return foot_[std::size_t(i)].mahalanobis2; }
@@ -235,13 +257,18 @@ class BloeschEkf {
 
   void resetCovariance();
 
-  /// Q over dt: Q_pp = σ_a² dt³/3, Q_pv = σ_a² dt²/2, Q_vv = σ_a² dt, Q_θθ = σ_g² dt,
-  /// Q_dd = R̂ diag(σ_d²) R̂ᵀ dt (feet in contact), Q_b = σ_b² dt.
+  /// Q over dt: Q_pp = σ_a² dt³/3, Q_pv = σ_a² dt²/2, Q_vv = σ_a² dt; the gyro noise enters as the
+  /// gyro bias does (F_xbg): σ_g² dt M Mᵀ with M = [[p̂]×; [v̂]×; I; [d̂_i]×; 0; 0]; the feet in
+  /// contact Q_dd = R̂ diag(σ_d²) R̂ᵀ dt; the biases Q_b = σ_b² dt.
   void addProcessNoise(Scalar dt);
 
-  /// Touchdown: d_i = p + R s (state augmentation). δd_i = δp − [R̂s]× δθ + R̂ δs, so the foot's
-  /// rows become T P with T = [I, 0, −[R̂s]×, 0…] and its block T P Tᵀ + R̂ R_s R̂ᵀ.
+  /// Touchdown: d_i = p + R s (state augmentation). ξd_i = ξp + R̂ δs (the rotation part cancels
+  /// in the invariant chart), so the foot's rows become those of p and its block P_pp + R̂ R_s R̂ᵀ.
   void anchor(int i, const Vector3& s, const Matrix3& Rs);
+
+  /// The flat-ground pseudo-measurement of foot i: d_i,z = ground height, H = [(d̂_i × e_z)ᵀ (θ),
+  /// e_zᵀ (d_i)] in the invariant chart.
+  void updateGroundHeight(int i);
 
   /// Non-finite or exploding state / covariance: back to the last good state, the initial
   /// covariance, every foot re-anchored at its next contact.
@@ -252,6 +279,8 @@ class BloeschEkf {
   Cov P_ = Cov::Identity();
   Vector3 omega_ = Vector3::Zero();
   Scalar pending_dt_ = 0;
+  Scalar ground_z_ = 0;
+  bool ground_set_ = false;
   bool initialized_ = false;
   std::array<FootInfo, std::size_t(NF)> foot_{};
 };
@@ -274,6 +303,7 @@ EstimatorStatus BloeschEkf<NF>::initialize(const Vector3& p, const Matrix3& R, c
   good_ = x;
   resetCovariance();
   initialized_ = true;
+  ground_set_ = false;
   pending_dt_ = 0;
   omega_ = Vector3::Zero();
   for (int i = 0; i < NF; ++i) foot_[std::size_t(i)] = FootInfo{};
@@ -304,6 +334,10 @@ EstimatorStatus BloeschEkf<NF>::update(int i, bool contact, const Vector3& s, co
   if (i < 0 || i >= NF || !s.allFinite() || !Rs.allFinite()) return EstimatorStatus::InvalidInput;
   FootInfo& fi = foot_[std::size_t(i)];
   if (!contact) {
+    if (fi.anchored && !ground_set_) {  // the first lift-off: the flat-ground prior's height
+      ground_z_ = x_.d[std::size_t(i)].z();
+      ground_set_ = true;
+    }
     fi.anchored = false;
     fi.rejections = 0;
     return fi.status = EstimatorStatus::NoContact;
@@ -334,6 +368,7 @@ EstimatorStatus BloeschEkf<NF>::update(int i, bool contact, const Vector3& s, co
   x_ = retract(x_, Vec<N>(K * y));
   P_.noalias() -= K * PHt.transpose();
   P_ = 0.5 * (P_ + P_.transpose()).eval();
+  if (settings_.ground_height_noise > 0 && ground_set_) updateGroundHeight(i);
   const EstimatorStatus st = checkDivergence();
   return fi.status = st;
 }
@@ -341,17 +376,20 @@ EstimatorStatus BloeschEkf<NF>::update(int i, bool contact, const Vector3& s, co
 template <int NF>
 typename BloeschEkf<NF>::Cov BloeschEkf<NF>::predictionJacobian(const Vector3& acc, const Vector3& gyro, Scalar dt) const {
   using L = Layout;
-  const Vector3 Ru = x_.R * (acc - x_.ba);
+  const State xn = predictState(x_, acc, gyro, dt, settings_.gravity);
   const Vector3 phi = (gyro - x_.bg) * dt;
-  const Matrix3 Rn = x_.R * exp3(phi);
-  const Matrix3 S = skew(Ru);
+  const Matrix3 G = -dt * xn.R * rightJacobian3(phi);
+  const Matrix3 Sg = skew(settings_.gravity);
   Cov F = Cov::Identity();
   F.template block<3, 3>(L::P, L::V).diagonal().setConstant(dt);
-  F.template block<3, 3>(L::P, L::TH) = -0.5 * dt * dt * S;
+  F.template block<3, 3>(L::P, L::TH) = 0.5 * dt * dt * Sg;
   F.template block<3, 3>(L::P, L::BA) = -0.5 * dt * dt * x_.R;
-  F.template block<3, 3>(L::V, L::TH) = -dt * S;
+  F.template block<3, 3>(L::V, L::TH) = dt * Sg;
   F.template block<3, 3>(L::V, L::BA) = -dt * x_.R;
-  F.template block<3, 3>(L::TH, L::BG) = -dt * Rn * rightJacobian3(phi);
+  F.template block<3, 3>(L::TH, L::BG) = G;
+  F.template block<3, 3>(L::P, L::BG) = skew(xn.p) * G;
+  F.template block<3, 3>(L::V, L::BG) = skew(xn.v) * G;
+  for (int i = 0; i < NF; ++i) F.template block<3, 3>(L::d(i), L::BG) = skew(x_.d[std::size_t(i)]) * G;
   return F;
 }
 
@@ -361,7 +399,6 @@ Mat<3, BloeschEkf<NF>::N> BloeschEkf<NF>::measurementJacobian(int i) const {
   Mat<3, N> H = Mat<3, N>::Zero();
   const Matrix3 Rt = x_.R.transpose();
   H.template block<3, 3>(0, L::P) = -Rt;
-  H.template block<3, 3>(0, L::TH) = Rt * skew(x_.d[std::size_t(i)] - x_.p);
   H.template block<3, 3>(0, L::d(i)) = Rt;
   return H;
 }
@@ -378,6 +415,14 @@ void BloeschEkf<NF>::resetCovariance() {
   for (int i = 0; i < NF; ++i) diag(L::d(i), Vector3::Constant(s.init_position));
   diag(L::BA, Vector3::Constant(s.init_acc_bias));
   diag(L::BG, Vector3::Constant(s.init_gyro_bias));
+  // The deviations are independent in the additive chart (δp, δv, δd, a tilt that turns about the
+  // base, not about the world origin); in the invariant chart ξp = δp + [p̂]× δθ, ξv = δv + [v̂]× δθ,
+  // ξd_i = δd_i + [d̂_i]× δθ, so P = T P_δ Tᵀ.
+  Cov T = Cov::Identity();
+  T.template block<3, 3>(L::P, L::TH) = skew(x_.p);
+  T.template block<3, 3>(L::V, L::TH) = skew(x_.v);
+  for (int i = 0; i < NF; ++i) T.template block<3, 3>(L::d(i), L::TH) = skew(x_.d[std::size_t(i)]);
+  P_ = (T * P_ * T.transpose()).eval();
 }
 
 template <int NF>
@@ -389,7 +434,12 @@ void BloeschEkf<NF>::addProcessNoise(Scalar dt) {
   P_.template block<3, 3>(L::P, L::V).diagonal().array() += qa * dt * dt / 2;
   P_.template block<3, 3>(L::V, L::P).diagonal().array() += qa * dt * dt / 2;
   P_.template block<3, 3>(L::V, L::V).diagonal().array() += qa * dt;
-  P_.template block<3, 3>(L::TH, L::TH).diagonal().array() += s.gyro_noise * s.gyro_noise * dt;
+  Mat<N, 3> M = Mat<N, 3>::Zero();
+  M.template middleRows<3>(L::P) = skew(x_.p);
+  M.template middleRows<3>(L::V) = skew(x_.v);
+  M.template middleRows<3>(L::TH).setIdentity();
+  for (int i = 0; i < NF; ++i) M.template middleRows<3>(L::d(i)) = skew(x_.d[std::size_t(i)]);
+  P_.noalias() += (s.gyro_noise * s.gyro_noise * dt) * M * M.transpose();
   const Matrix3 Qd = x_.R * s.foot_noise.cwiseAbs2().asDiagonal() * x_.R.transpose() * dt;
   for (int i = 0; i < NF; ++i)
     if (foot_[std::size_t(i)].anchored) P_.template block<3, 3>(L::d(i), L::d(i)) += Qd;
@@ -405,17 +455,32 @@ void BloeschEkf<NF>::anchor(int i, const Vector3& s, const Matrix3& Rs) {
   x_.d[std::size_t(i)] = x_.p + Rsv;
   P_.template middleRows<3>(k).setZero();
   P_.template middleCols<3>(k).setZero();
-  Mat<3, N> TP = P_.template middleRows<3>(L::P);
-  TP.noalias() -= skew(Rsv) * P_.template middleRows<3>(L::TH);
-  const Matrix3 Tblock = TP.template middleCols<3>(L::P) - TP.template middleCols<3>(L::TH) * skew(Rsv).transpose();
+  const Mat<3, N> TP = P_.template middleRows<3>(L::P);
   P_.template middleRows<3>(k) = TP;
   P_.template middleCols<3>(k) = TP.transpose();
-  P_.template block<3, 3>(k, k) = Tblock + x_.R * Rs * x_.R.transpose();
+  P_.template block<3, 3>(k, k) = TP.template middleCols<3>(L::P) + x_.R * Rs * x_.R.transpose();
   FootInfo& fi = foot_[std::size_t(i)];
   fi.anchored = true;
   fi.rejections = 0;
   fi.innovation.setZero();
   fi.mahalanobis2 = 0;
+}
+
+template <int NF>
+void BloeschEkf<NF>::updateGroundHeight(int i) {
+  using L = Layout;
+  const Vector3& d = x_.d[std::size_t(i)];
+  Vec<N> h = Vec<N>::Zero();
+  h.template segment<3>(L::TH) = d.cross(Vector3::UnitZ());
+  h[L::d(i) + 2] = 1;
+  const Vec<N> Ph = P_ * h;
+  const Scalar S = h.dot(Ph) + settings_.ground_height_noise * settings_.ground_height_noise;
+  const Scalar y = ground_z_ - d.z();
+  if (!(S > 0) || !(y * y <= 10.83 * S)) return;  // off the plane (a kerb, a step): not fused
+  const Vec<N> K = Ph / S;
+  x_ = retract(x_, Vec<N>(K * y));
+  P_.noalias() -= K * Ph.transpose();
+  P_ = 0.5 * (P_ + P_.transpose()).eval();
 }
 
 template <int NF>

@@ -89,6 +89,7 @@ struct Options {
   Scalar compute_delay = 0;       // > 0: each tick's command takes effect after its measured tick time × this factor
   Scalar contact_height = 0;      // [m] > 0: a swing sole lower than this counts as touched down (0: schedule only)
   Scalar swing_pd[2] = {300, 10};  // drive PD of the swing leg on SPIK references of the swing trajectory (0: off)
+  Scalar roll_gate = 0.6;          // [rad/s] > 0: a stance sole turning faster is not a fixed contact point (0: off)
   Scalar ground_prior = 1e-2;      // [m] σ of the estimator's flat-ground prior (0: off)
   bool check_estimate = false;     // exit code 4 if the estimate's errors exceed the bounds of docs/estimation.md
 };
@@ -270,6 +271,7 @@ bool parse(int argc, char** argv, Options& o) {
     else if (a == "--ground-truth") o.ground_truth = true;
     else if (a == "--check-estimate") o.check_estimate = true;
     else if (a == "--ground-prior") o.ground_prior = std::atof(next("metres"));
+    else if (a == "--roll-gate") o.roll_gate = std::atof(next("rad/s"));
     else if (a == "--world-reference") o.world_reference = true;
     else if (a == "--drop-height") o.drop_height = std::atof(next("metres"));
     else if (a == "--walk") o.walk = true;
@@ -301,7 +303,7 @@ bool parse(int argc, char** argv, Options& o) {
     }
     else if (a == "-h" || a == "--help") {
       std::puts("biped_sim [--robot biped|humanoid] [--controller rd|fd|dmc] [--duration S] [--out DIR] [--no-disturbances] [--quick]\n"
-                "          [--ground-truth] [--check-estimate] [--ground-prior SIGMA] [--world-reference] [--record FILE]\n"
+                "          [--ground-truth] [--check-estimate] [--ground-prior SIGMA] [--roll-gate W] [--world-reference] [--record FILE]\n"
                 "          [--walk] [--walk-speed V] [--yaw-rate W] [--lift-height H] [--walk-timing T,TST] [--walk-height DZ]\n"
                 "          [--swing-gains KP_LIN,KD_LIN,KP_ANG,KD_ANG] [--wrench-weight W] [--loop-force-weight W]\n"
                 "          [--contact-height H] [--compute-delay F] [--swing-pd KP,KD]\n"
@@ -390,6 +392,9 @@ int run(const Options& opt) {
   // --out: the estimate beside the truth per tick, in the columns of test_estimation_mujoco's CSV
   // (scripts/plot_estimation.py plots either).
   std::vector<std::array<float, 15>> est_log;
+  constexpr int kRollWindow = 10;  // ticks: the encoders' quantum (3.8e-4 rad) reads 0.04 rad/s over 10 ms
+  std::array<std::array<Matrix3, kRollWindow>, 2> foot_R_ring{};
+  long foot_R_n = 0;
 
   auto ctrl = sim::makeController<R>(opt.controller.c_str(), model, loops, params);
   if (!ctrl) {
@@ -533,8 +538,23 @@ int run(const Options& opt) {
         ok = ok && estimation::footKinematics(model, data, loops, ld, q, feet, soles, fkd, s_foot, J_foot) ==
                        estimation::EstimatorStatus::Ok;
         const auto& c = contacts.update({out.wrench[0][5], out.wrench[1][5]});  // last tick's normal forces
+        // A stance sole that turns (slaps flat at an impact, rolls onto an edge) moves its centre, the
+        // filter's contact point: it is out of the update while it turns faster than --roll-gate
+        // (world orientation from the estimate and the leg kinematics, over kRollWindow ticks), and
+        // re-anchored after.
+        std::array<bool, 2> still{true, true};
+        if (ok && opt.roll_gate > 0) {
+          const std::size_t slot = std::size_t(foot_R_n % kRollWindow);
+          for (std::size_t i = 0; i < 2; ++i) {
+            const Matrix3 Rwf = ekf.rotation() * data.oMi[0].R.transpose() * data.oMi[std::size_t(feet[i])].R;
+            if (foot_R_n >= kRollWindow)  // the slot holds the orientation kRollWindow ticks ago
+              still[i] = log3(foot_R_ring[i][slot].transpose() * Rwf).norm() <= opt.roll_gate * kRollWindow * dt;
+            foot_R_ring[i][slot] = Rwf;
+          }
+          ++foot_R_n;
+        }
         for (int i = 0; ok && i < 2; ++i)
-          ekf.update(i, c[std::size_t(i)], s_foot[std::size_t(i)], J_foot[std::size_t(i)], enc_sigma);
+          ekf.update(i, c[std::size_t(i)] && still[std::size_t(i)], s_foot[std::size_t(i)], J_foot[std::size_t(i)], enc_sigma);
         if (!ok) ++est_not_ok;
         ekf.writeBase(q, v);
         const Matrix3 Rt = Quaternion(truth.base_pose[6], truth.base_pose[3], truth.base_pose[4], truth.base_pose[5]).toRotationMatrix();

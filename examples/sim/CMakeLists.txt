@@ -41,6 +41,10 @@ if(SPWBC_BUILD_TESTS)
     # within its bounds (--check-estimate).
     add_test(NAME biped_walk_quick_${_ctrl} COMMAND biped_sim --walk --quick --check-estimate --controller ${_ctrl})
     set_tests_properties(biped_walk_quick_${_ctrl} PROPERTIES LABELS mujoco TIMEOUT 300)
+    # The whole locomotion profile (walk → fast walk → run with flight phases → stop, 21 s) on the
+    # estimator: exit code 0 = stayed up and each segment's mean speed within 30 % (7-15 s each).
+    add_test(NAME biped_walk_profile_${_ctrl} COMMAND biped_sim --walk --controller ${_ctrl})
+    set_tests_properties(biped_walk_profile_${_ctrl} PROPERTIES LABELS mujoco TIMEOUT 600)
     # The soak (docs/reliability.md): 15 simulated minutes of standing after the Fig. 7 pushes and
     # the 20 drops, on the state estimator; exit code 0 = stayed up. Several minutes of CPU each, so
     # a local check outside CI: ctest --test-dir build -C soak -L soak

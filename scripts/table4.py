@@ -3,7 +3,7 @@
 of RD-WBC's tracking error over FD-WBC's (the RMSE ratio) and the population standard deviation
 (PSD) of the actual signal under each controller, over the walking part of the run.
 
-  python3 scripts/table4.py DIR [--from T]   # DIR holds rd_log.csv and fd_log.csv (ground truth)
+  python3 scripts/table4.py DIR [--from T] [--to T]   # DIR holds rd_log.csv and fd_log.csv (ground truth)
 
 Behaviours and their references (the log's columns): forward velocity v_x against the planner's
 ramped command v_cmd, lateral position p_y and height p_z of the pelvis against its reference, body
@@ -14,9 +14,9 @@ import math
 import sys
 
 
-def load(path, t0):
+def load(path, t0, t1):
     with open(path) as f:
-        rows = [r for r in csv.DictReader(f) if float(r["t"]) >= t0]
+        rows = [r for r in csv.DictReader(f) if t0 <= float(r["t"]) < t1]
     return rows
 
 
@@ -35,8 +35,9 @@ def main():
         return 2
     d = sys.argv[1]
     t0 = float(sys.argv[sys.argv.index("--from") + 1]) if "--from" in sys.argv else 0.8
-    rd, fd = load(d + "/rd_log.csv", t0), load(d + "/fd_log.csv", t0)
-    print(f"Table IV analogue: {len(rd)} RD / {len(fd)} FD log rows from t = {t0} s")
+    t1 = float(sys.argv[sys.argv.index("--to") + 1]) if "--to" in sys.argv else math.inf
+    rd, fd = load(d + "/rd_log.csv", t0, t1), load(d + "/fd_log.csv", t0, t1)
+    print(f"Table IV analogue: {len(rd)} RD / {len(fd)} FD log rows from t = {t0} s to {t1} s")
     print("| behaviour | RMSE RD / FD | RMSE ratio RD/FD | PSD RD | PSD FD |")
     print("|---|---|---|---|---|")
     for name, actual, ref, unit, scale in [("v_x [m/s]", "vx", "v_cmd", "", 1.0),

@@ -12,8 +12,8 @@ cmake --build build --parallel "$(nproc)"
 # The second reference robot (parallelogram knees, 2RSS-1U ankles, arms) under the same controller
 # template: the same schedule.
 ./build/examples/sim/biped_sim --robot humanoid --controller rd --out build/sim_logs
-# Walking (docs/locomotion.md): gait schedule, centroidal MPC and swing trajectories feeding the
-# WBC, 0.5 m/s for 3.5 s under RD-WBC (--walk without --quick runs the whole walk -> fast walk ->
-# run profile, which walks and fast-walks and falls before the run).
-./build/examples/sim/biped_sim --walk --quick --controller rd --out build/sim_logs/walk
+# Locomotion (docs/locomotion.md): gait schedule, centroidal MPC, swing trajectories and SPIK
+# feeding the WBC; the whole profile rest -> walk 0.5 -> fast walk 0.9 -> run (1.6 m/s command,
+# flight phases) -> stop, 21 s, under RD-WBC on the state estimator.
+./build/examples/sim/biped_sim --walk --controller rd --out build/sim_logs/walk
 ./build/benchmarks/bench_dynamics --benchmark_repetitions=3 --benchmark_report_aggregates_only=true

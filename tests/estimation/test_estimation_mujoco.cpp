@@ -224,7 +224,7 @@ void expectWithinBounds(const MujocoErrors& e) {
   EXPECT_LT(e.v_rmse, 0.02);
   EXPECT_LT(e.tilt_rmse * kDeg, 0.5);
   EXPECT_LT(e.z_rmse, 0.01);
-  EXPECT_LT(e.yaw_drift * kDeg, 3.0);  // unobservable: drifts with the gyro-bias error; measured 0.37 / 0.42 deg
+  EXPECT_LT(e.yaw_drift * kDeg, 1.0);  // unobservable: drifts with the gyro-bias error; measured 0.37 / 0.42 deg
   EXPECT_LT(e.xy_drift, 0.01);         // unobservable
 }
 

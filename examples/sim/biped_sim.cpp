@@ -558,7 +558,8 @@ int run(const Options& opt) {
         if (!ok) ++est_not_ok;
         ekf.writeBase(q, v);
         const Matrix3 Rt = Quaternion(truth.base_pose[6], truth.base_pose[3], truth.base_pose[4], truth.base_pose[5]).toRotationMatrix();
-        est_v_err2 += (ekf.velocity() - Rt * truth.base_twist.template tail<3>()).squaredNorm();
+        const Vector3 vt = Rt * truth.base_twist.template tail<3>();  // true base velocity, world
+        est_v_err2 += (ekf.velocity() - vt).squaredNorm();
         const Vector3 zt = Rt.col(2), ze = ekf.rotation().col(2);
         est_tilt_err2 += std::pow(std::atan2(zt.cross(ze).norm(), zt.dot(ze)), 2);
         est_z_err2 += std::pow(ekf.position().z() - truth.base_pose[2], 2);
@@ -567,7 +568,7 @@ int run(const Options& opt) {
             std::remainder(std::atan2(Re(1, 0), Re(0, 0)) - std::atan2(Rt(1, 0), Rt(0, 0)), 2 * kPi);
         ++est_n;
         if (!opt.out_dir.empty()) {
-          const Vector3 vt = Rt * truth.base_twist.template tail<3>(), ve = ekf.velocity();
+          const Vector3& ve = ekf.velocity();
           auto rollPitch = [](const Matrix3& Rm) {
             return Vec<2>(std::atan2(Rm(2, 1), Rm(2, 2)), std::asin(std::clamp(-Rm(2, 0), Scalar(-1), Scalar(1))));
           };

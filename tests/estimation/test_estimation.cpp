@@ -330,15 +330,12 @@ TEST(EstimationSynthetic, SlippingFootIsRejected) {
   EXPECT_GT(e2.v_max, 5 * e.v_max);  // measured 0.075 vs 0.0035 m/s
 }
 
-// Dropouts: 20 ms of NaN IMU readings (predict: InvalidInput, state kept, the time is caught up at
-// the next valid reading) and 50 ms of NaN kinematics (update: InvalidInput). The estimate stays
-// finite and is back within the converged bounds afterwards.
 // Stepping in place: the feet take turns in the air (0.1 s every 0.4 s) and touch down where they
 // were, and for 30 ms after each touchdown the kinematics read the sole 5 mm low (a foot that lands
 // on its heel edge before it rolls flat). Each re-anchoring then inherits a height error, and the
 // height (observable only relative to the contact points) walks away; the flat-ground prior
-// (EkfSettings::ground_height_noise) measures every stance foot at the first foot's height and
-// keeps it. The reference run without the prior must drift, or the test proves nothing.
+// (EkfSettings::ground_height_noise) measures every stance foot at the height of the first foot
+// that lifted off (at 1 s) and keeps it. The reference run without the prior must drift, or the test proves nothing.
 TEST(EstimationSynthetic, GroundPriorKeepsTheHeightWhileStepping) {
   auto stepping = [](long, Scalar t, hardware::ImuReading&, std::array<Vector3, 2>&, std::array<Vector3, 2>& s,
                      std::array<bool, 2>& contact, bool before) {
@@ -371,6 +368,9 @@ TEST(EstimationSynthetic, GroundPriorKeepsTheHeightWhileStepping) {
   EXPECT_LT(with.v_rmse, 0.01);
 }
 
+// Dropouts: 20 ms of NaN IMU readings (predict: InvalidInput, state kept, the time is caught up at
+// the next valid reading) and 50 ms of NaN kinematics (update: InvalidInput). The estimate stays
+// finite and is back within the converged bounds afterwards.
 TEST(EstimationSynthetic, NaNDropoutsAreSkippedAndRecovered) {
   auto dropout = [&](long k, Scalar, hardware::ImuReading& imu, std::array<Vector3, 2>&, std::array<Vector3, 2>& s,
                      std::array<bool, 2>&, bool before) {

@@ -215,7 +215,7 @@ MujocoErrors runStandingWithPushes(sim::ImuModel imu_model, const std::string& c
 // Targets: base velocity RMSE ≤ 0.05 m/s, roll / pitch RMSE ≤ 0.5 deg, height RMSE ≤ 1 cm. Measured
 // (6 s, two 10 N·s pushes; Release, seed 1): integrated IMU v 0.0036 m/s, roll/pitch 0.11 deg, z
 // 1.6 mm, yaw drift 0.37 deg; instantaneous IMU v 0.0037 m/s, 0.11 deg, 1.6 mm, 0.42 deg. The
-// bounds below sit at 4-8x of these. The right foot lifts for ~0.2 s after the coronal push (188 foot updates
+// bounds below sit at 4-8x of these. The right foot lifts for ~0.2 s after the coronal push (184 foot updates
 // without contact): with the contact flag forced on instead, the yaw drifted by 11 deg.
 void expectWithinBounds(const MujocoErrors& e) {
   ASSERT_FALSE(e.fell);

@@ -137,6 +137,21 @@ Vec<EkfLayout<NF>::N> difference(const EkfState<NF>& x, const EkfState<NF>& y) {
   return dx;
 }
 
+/// How a world-axes rotation δθ enters the invariant chart at x: ξ = δ + M δθ with
+/// M = [[p]×; [v]×; I; [d_1]× … [d_NF]×; 0; 0] (ξp = δp + [p]× δθ, ξv = δv + [v]× δθ, ξd_i = δd_i + [d_i]× δθ).
+/// The gyro noise and the gyro bias enter the prediction through these columns, and the additive
+/// chart's initial covariance is carried over with them.
+template <int NF>
+Mat<EkfLayout<NF>::N, 3> rotationColumns(const EkfState<NF>& x) {
+  using L = EkfLayout<NF>;
+  Mat<L::N, 3> M = Mat<L::N, 3>::Zero();
+  M.template middleRows<3>(L::P) = skew(x.p);
+  M.template middleRows<3>(L::V) = skew(x.v);
+  M.template middleRows<3>(L::TH).setIdentity();
+  for (int i = 0; i < NF; ++i) M.template middleRows<3>(L::d(i)) = skew(x.d[std::size_t(i)]);
+  return M;
+}
+
 /// The nonlinear discrete prediction model (file comment): x⁺ = f(x, f̃, ω̃, dt).
 template <int NF>
 EkfState<NF> predictState(const EkfState<NF>& x, const Vector3& acc, const Vector3& gyro, Scalar dt,
@@ -212,7 +227,9 @@ class BloeschEkf {
   /// with G = −dt R̂⁺ Jr(w dt): F_θbg = G, F_pbg = [p̂⁺]× G, F_vbg = [v̂⁺]× G, F_dbg = [d̂_i]× G
   /// (u = f̃ − b̂_a, w = ω̃ − b̂_g, R̂⁺ = R̂ Exp(w dt); p̂⁺, v̂⁺ the predicted state). Only the bias
   /// columns depend on the state, and they are zero in the unobservable directions.
-  Cov predictionJacobian(const Vector3& acc, const Vector3& gyro, Scalar dt) const;
+  Cov predictionJacobian(const Vector3& acc, const Vector3& gyro, Scalar dt) const {
+    return predictionJacobianAt(gyro, dt, predictState(x_, acc, gyro, dt, settings_.gravity));
+  }
 
   /// H = ∂s_i/∂ξ at the current state: −R̂ᵀ (p), R̂ᵀ (d_i); zero in θ (s_i does not change when
   /// the base, its velocity and the feet turn together).
@@ -256,6 +273,13 @@ class BloeschEkf {
   };
 
   void resetCovariance();
+
+  /// F as above, with xn = predictState(x̂, f̃, ω̃, dt) already computed (predict() needs it too);
+  /// f̃ enters F only through xn.
+  Cov predictionJacobianAt(const Vector3& gyro, Scalar dt, const State& xn) const;
+
+  /// chi-square(1) at 99.9 %: the gate of the flat-ground pseudo-measurement.
+  static constexpr Scalar kGroundGate = 10.83;
 
   /// Q over dt: Q_pp = σ_a² dt³/3, Q_pv = σ_a² dt²/2, Q_vv = σ_a² dt; the gyro noise enters as the
   /// gyro bias does (F_xbg): σ_g² dt M Mᵀ with M = [[p̂]×; [v̂]×; I; [d̂_i]×; 0; 0]; the feet in
@@ -320,8 +344,9 @@ EstimatorStatus BloeschEkf<NF>::predict(const hardware::ImuReading& imu, Scalar 
   }
   const Scalar h = std::min(dt + pending_dt_, settings_.max_dt);
   pending_dt_ = 0;
-  const Cov F = predictionJacobian(imu.acc, imu.gyro, h);
-  x_ = predictState(x_, imu.acc, imu.gyro, h, settings_.gravity);
+  const State xn = predictState(x_, imu.acc, imu.gyro, h, settings_.gravity);
+  const Cov F = predictionJacobianAt(imu.gyro, h, xn);
+  x_ = xn;
   omega_ = imu.gyro - x_.bg;
   P_ = F * P_ * F.transpose();
   addProcessNoise(h);
@@ -374,9 +399,8 @@ EstimatorStatus BloeschEkf<NF>::update(int i, bool contact, const Vector3& s, co
 }
 
 template <int NF>
-typename BloeschEkf<NF>::Cov BloeschEkf<NF>::predictionJacobian(const Vector3& acc, const Vector3& gyro, Scalar dt) const {
+typename BloeschEkf<NF>::Cov BloeschEkf<NF>::predictionJacobianAt(const Vector3& gyro, Scalar dt, const State& xn) const {
   using L = Layout;
-  const State xn = predictState(x_, acc, gyro, dt, settings_.gravity);
   const Vector3 phi = (gyro - x_.bg) * dt;
   const Matrix3 G = -dt * xn.R * rightJacobian3(phi);
   const Matrix3 Sg = skew(settings_.gravity);
@@ -386,10 +410,8 @@ typename BloeschEkf<NF>::Cov BloeschEkf<NF>::predictionJacobian(const Vector3& a
   F.template block<3, 3>(L::P, L::BA) = -0.5 * dt * dt * x_.R;
   F.template block<3, 3>(L::V, L::TH) = dt * Sg;
   F.template block<3, 3>(L::V, L::BA) = -dt * x_.R;
-  F.template block<3, 3>(L::TH, L::BG) = G;
-  F.template block<3, 3>(L::P, L::BG) = skew(xn.p) * G;
-  F.template block<3, 3>(L::V, L::BG) = skew(xn.v) * G;
-  for (int i = 0; i < NF; ++i) F.template block<3, 3>(L::d(i), L::BG) = skew(x_.d[std::size_t(i)]) * G;
+  F.template middleCols<3>(L::BG).noalias() = rotationColumns(xn) * G;  // θ: G; p, v, d_i: [·]× G
+  F.template block<3, 3>(L::BG, L::BG).setIdentity();
   return F;
 }
 
@@ -419,9 +441,7 @@ void BloeschEkf<NF>::resetCovariance() {
   // base, not about the world origin); in the invariant chart ξp = δp + [p̂]× δθ, ξv = δv + [v̂]× δθ,
   // ξd_i = δd_i + [d̂_i]× δθ, so P = T P_δ Tᵀ.
   Cov T = Cov::Identity();
-  T.template block<3, 3>(L::P, L::TH) = skew(x_.p);
-  T.template block<3, 3>(L::V, L::TH) = skew(x_.v);
-  for (int i = 0; i < NF; ++i) T.template block<3, 3>(L::d(i), L::TH) = skew(x_.d[std::size_t(i)]);
+  T.template middleCols<3>(L::TH) = rotationColumns(x_);
   P_ = (T * P_ * T.transpose()).eval();
 }
 
@@ -434,11 +454,7 @@ void BloeschEkf<NF>::addProcessNoise(Scalar dt) {
   P_.template block<3, 3>(L::P, L::V).diagonal().array() += qa * dt * dt / 2;
   P_.template block<3, 3>(L::V, L::P).diagonal().array() += qa * dt * dt / 2;
   P_.template block<3, 3>(L::V, L::V).diagonal().array() += qa * dt;
-  Mat<N, 3> M = Mat<N, 3>::Zero();
-  M.template middleRows<3>(L::P) = skew(x_.p);
-  M.template middleRows<3>(L::V) = skew(x_.v);
-  M.template middleRows<3>(L::TH).setIdentity();
-  for (int i = 0; i < NF; ++i) M.template middleRows<3>(L::d(i)) = skew(x_.d[std::size_t(i)]);
+  const Mat<N, 3> M = rotationColumns(x_);
   P_.noalias() += (s.gyro_noise * s.gyro_noise * dt) * M * M.transpose();
   const Matrix3 Qd = x_.R * s.foot_noise.cwiseAbs2().asDiagonal() * x_.R.transpose() * dt;
   for (int i = 0; i < NF; ++i)
@@ -476,7 +492,7 @@ void BloeschEkf<NF>::updateGroundHeight(int i) {
   const Vec<N> Ph = P_ * h;
   const Scalar S = h.dot(Ph) + settings_.ground_height_noise * settings_.ground_height_noise;
   const Scalar y = ground_z_ - d.z();
-  if (!(S > 0) || !(y * y <= 10.83 * S)) return;  // off the plane (a kerb, a step): not fused
+  if (!(S > 0) || !(y * y <= kGroundGate * S)) return;  // off the plane (a kerb, a step): not fused
   const Vec<N> K = Ph / S;
   x_ = retract(x_, Vec<N>(K * y));
   P_.noalias() -= K * Ph.transpose();

@@ -3,7 +3,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/deps.sh
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DSPWBC_BUILD_TESTS=OFF
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DSPWBC_BUILD_TESTS=OFF \
+  -DCMAKE_CXX_COMPILER="${SPWBC_CXX:-clang++-14}"  # as scripts/test.sh
 cmake --build build --parallel "$(nproc)"
 ./build/examples/biped_summary
 # The main demo (docs/simulation.md): the biped in MuJoCo under RD-WBC, headless; sway, squat,

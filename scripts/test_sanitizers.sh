@@ -1,15 +1,21 @@
 #!/usr/bin/env bash
-# ASan + UBSan build (build-asan/, RelWithDebInfo) of the cheap test binaries: QP (incl. the status
-# fuzz and the no-heap test), spatial/model/kinematics/dynamics and loops; any report fails CI.
+# The tests again under AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/, Clang 14, -O1):
+# the layer test binaries (spatial, model, dynamics, loops, QP with its status fuzz, hardware,
+# estimation), the controllers' tests (test_wbc, with the reference controllers instrumented too) and
+# locomotion: every CTest with the label `sanitizers`. SPWBC_SANITIZE_SIM=1 adds three closed-loop
+# MuJoCo simulations (RD, FD, DMC; biped and humanoid; label `sanitizers_sim`, +100 s of compile). Any report aborts its test, so it fails. Called by scripts/test.sh.
+# -fno-sanitize=vptr: the reference controllers are compiled with -fno-rtti, so their objects have
+# no type information for UBSan's dynamic-type check in the RTTI-enabled code that calls them.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-targets=(spwbc_tests_qp spwbc_tests_dynamics spwbc_tests_loops)  # the layer binaries (tests/CMakeLists.txt)
-tests=(test_dense_qp test_hqp test_qp_fuzz test_qp_nomalloc test_spatial test_model test_kinematics
-       test_dynamics test_loop_constraints test_loop_solvers)
-flags="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
-cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSPWBC_BUILD_BENCHMARKS=OFF \
-  -DSPWBC_BUILD_EXAMPLES=OFF -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$flags"
+targets=(spwbc_tests_dynamics spwbc_tests_loops spwbc_tests_qp spwbc_tests_hardware spwbc_tests_estimation
+         test_wbc test_locomotion)  # in step with SPWBC_SANITIZED_BINARIES (tests/CMakeLists.txt)
+flags="-fsanitize=address,undefined -fno-sanitize=vptr -fno-sanitize-recover=all -fno-omit-frame-pointer"
+cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" \
+  -DCMAKE_CXX_COMPILER="${SPWBC_CXX:-clang++-14}" -DSPWBC_BUILD_TESTS=ON -DSPWBC_BUILD_EXAMPLES=ON \
+  -DSPWBC_BUILD_BENCHMARKS=OFF -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$flags"
+labels=sanitizers
+if [[ "${SPWBC_SANITIZE_SIM:-0}" == 1 ]]; then targets+=(biped_sim); labels="sanitizers|sanitizers_sim"; fi
 cmake --build build-asan --parallel "$(nproc)" --target "${targets[@]}"
-regex="^($(IFS='|'; echo "${tests[*]}"))\$"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --test-dir build-asan --output-on-failure --timeout 900 -j "$(nproc)" -R "$regex"
+  ctest --test-dir build-asan --output-on-failure --timeout 900 -j "$(nproc)" -L "^($labels)\$"

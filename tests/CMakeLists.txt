@@ -66,8 +66,18 @@ function(spwbc_add_gtest name)
     string(REPLACE ";" ":" _filter "${_filter}")
     add_test(NAME ${name} COMMAND ${ARG_BINARY} --gtest_brief=0 --gtest_filter=${_filter})
   endif()
-  set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT 600)
+  set(_labels ${ARG_LABELS})
+  if(ARG_BINARY IN_LIST SPWBC_SANITIZED_BINARIES)
+    list(APPEND _labels sanitizers)
+  endif()
+  set_tests_properties(${name} PROPERTIES LABELS "${_labels}" TIMEOUT 600)
 endfunction()
+
+# The CTests of these binaries (and of test_wbc, test_locomotion and three biped_sim runs) carry
+# the label `sanitizers`: scripts/test_sanitizers.sh builds exactly those targets under ASan + UBSan
+# (build-asan/) and runs `ctest -L sanitizers` there; keep its target list in step with this one.
+set(SPWBC_SANITIZED_BINARIES spwbc_tests_dynamics spwbc_tests_loops spwbc_tests_qp spwbc_tests_hardware
+    spwbc_tests_estimation)
 
 # The layer binaries (created here: a layer's MuJoCo tests live in several directories).
 spwbc_test_binary(spwbc_tests_dynamics)
@@ -86,27 +96,3 @@ foreach(dir ${SPWBC_TEST_SUBDIRS})
   endif()
 endforeach()
 
-# An ASan + UBSan build of the QP status fuzz (tests/qp/test_qp_fuzz.cpp: every Hessian kind, warm
-# starts from foreign working sets, the solver's bookkeeping on degenerate rows), label
-# `sanitizers`: every `.ci/run` fails on an out-of-bounds access, a use after free, a leak or
-# undefined behaviour in the QP. One file, because each instrumented test file costs 60-110 s of
-# compile (docs/benchmarks.md); scripts/test_sanitizers.sh builds the QP, dynamics and loop test
-# binaries so for local runs.
-option(SPWBC_SANITIZER_TESTS "Build the ASan + UBSan QP fuzz test" ON)
-if(SPWBC_SANITIZER_TESTS AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  set(SPWBC_SANITIZE_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
-  # the counting allocator must know that ASan owns malloc (alloc_counter.cpp)
-  add_library(spwbc_test_common_asan STATIC common/alloc_counter.cpp)
-  target_include_directories(spwbc_test_common_asan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
-  target_link_libraries(spwbc_test_common_asan PUBLIC spwbc::spwbc GTest::gtest GTest::gtest_main)
-  get_target_property(_defs spwbc_test_common INTERFACE_COMPILE_DEFINITIONS)
-  get_target_property(_opts spwbc_test_common INTERFACE_COMPILE_OPTIONS)
-  target_compile_definitions(spwbc_test_common_asan PUBLIC ${_defs})
-  target_compile_options(spwbc_test_common_asan PUBLIC ${_opts} ${SPWBC_SANITIZE_FLAGS})
-  target_link_options(spwbc_test_common_asan PUBLIC ${SPWBC_SANITIZE_FLAGS})
-  add_executable(test_qp_fuzz_asan qp/test_qp_fuzz.cpp)
-  target_link_libraries(test_qp_fuzz_asan PRIVATE spwbc_test_common_asan)
-  add_test(NAME test_qp_fuzz_asan COMMAND test_qp_fuzz_asan --gtest_brief=1)
-  set_tests_properties(test_qp_fuzz_asan PROPERTIES LABELS "sanitizers;fuzz" TIMEOUT 900 COST 100 ENVIRONMENT
-    "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
-endif()

@@ -2,8 +2,9 @@
 # FD, DMC) and their two-foot base estimator, compiled once per build (one translation unit per robot, Release flags) and linked by
 # the simulation example, bench_rd_vs_fd and the tests, which see them as extern templates
 # (reference_controllers.hpp). They are compiled with the strict header flags (-fno-exceptions
-# -fno-rtti -Wall -Wextra -Werror -Wpedantic -Wshadow): this build is GCC's strict check of the
-# whole controller stack (tests/headers checks the rest, and Clang's side of the controller).
+# -fno-rtti -Wall -Wextra -Werror -Wpedantic -Wshadow): this build (Clang 14 from scripts/test.sh)
+# is the strict check of the whole controller stack with that compiler (tests/headers checks the
+# rest, and GCC's side: the biped's RD controller).
 set(_objs)
 foreach(_robot Biped Humanoid)
   add_library(spwbc_reference_controllers_${_robot} OBJECT reference_controllers.cpp)

@@ -51,4 +51,7 @@ if(SPWBC_BUILD_TESTS)
     add_test(NAME biped_sim_soak_${_ctrl} COMMAND biped_sim --duration 900 --controller ${_ctrl} CONFIGURATIONS soak)
     set_tests_properties(biped_sim_soak_${_ctrl} PROPERTIES LABELS "mujoco;soak" TIMEOUT 3600)
   endforeach()
+  # one closed-loop run per formulation, both robots, standing and walking: also run under ASan +
+  # UBSan by `SPWBC_SANITIZE_SIM=1 scripts/test_sanitizers.sh` (label `sanitizers_sim`)
+  set_tests_properties(biped_walk_quick_rd humanoid_sim_quick_fd biped_sim_quick_dmc PROPERTIES LABELS "mujoco;sanitizers_sim")
 endif()

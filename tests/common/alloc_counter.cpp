@@ -3,8 +3,10 @@
 //
 // Counted: global operator new (all forms) and the C allocation functions malloc, calloc, realloc,
 // aligned_alloc, posix_memalign and memalign, which this object defines for the whole executable
-// (glibc lets an executable interpose them; they forward to glibc's __libc_* implementations;
-// not under AddressSanitizer, which interposes them itself).
+// (glibc lets an executable interpose them; they forward to glibc's __libc_* implementations).
+// Under AddressSanitizer, which owns malloc and operator new, every allocation of its allocator
+// (the same set) is counted by the allocation hook it calls (__sanitizer_install_malloc_and_free_hooks)
+// and nothing is replaced here.
 // Eigen allocates with std::malloc, so a heap allocation inside code compiled without Eigen's
 // assertions (the Release-built controllers of spwbc_reference_controllers) is counted too.
 #include "alloc_counter.hpp"
@@ -13,10 +15,20 @@
 #include <cstdlib>
 #include <new>
 
-#if defined(__SANITIZE_ADDRESS__)
-#define SPWBC_COUNT_MALLOC 0  // AddressSanitizer owns malloc; only operator new is counted there
-#else
-#define SPWBC_COUNT_MALLOC 1
+#if defined(__SANITIZE_ADDRESS__)  // GCC
+#define SPWBC_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)  // Clang
+#define SPWBC_ASAN 1
+#endif
+#endif
+#ifndef SPWBC_ASAN
+#define SPWBC_ASAN 0
+#endif
+#define SPWBC_COUNT_MALLOC (!SPWBC_ASAN)
+
+#if SPWBC_ASAN
+#include <sanitizer/allocator_interface.h>
 #endif
 
 #if SPWBC_COUNT_MALLOC
@@ -66,24 +78,27 @@ int posix_memalign(void** p, std::size_t alignment, std::size_t n) {
 }
 #endif
 
-// operator new: counted by the malloc above, or here where malloc is not ours.
+#if SPWBC_ASAN
 namespace {
-inline void* newBytes(std::size_t n) noexcept {
-  if (!SPWBC_COUNT_MALLOC) spwbc::test::count();
-  return std::malloc(n == 0 ? 1 : n);
-}
+void countAllocation(const volatile void*, std::size_t) { spwbc::test::count(); }
+void ignoreFree(const volatile void*) {}
+// installed before main (static initialisation of the test binary)
+[[maybe_unused]] const int g_hooks_installed = __sanitizer_install_malloc_and_free_hooks(countAllocation, ignoreFree);
 }  // namespace
+#else
+// operator new: counted by the malloc above.
 void* operator new(std::size_t n) {
-  if (void* p = newBytes(n)) return p;
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
   throw std::bad_alloc();
 }
 void* operator new[](std::size_t n) {
-  if (void* p = newBytes(n)) return p;
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
   throw std::bad_alloc();
 }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept { return newBytes(n); }
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { return newBytes(n); }
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept { return std::malloc(n == 0 ? 1 : n); }
+void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { return std::malloc(n == 0 ? 1 : n); }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#endif

@@ -70,9 +70,11 @@ TEST(NoMalloc, CounterAndEigenGuardAreLive) {
   {
     NoMallocScope guard;
     Eigen::internal::set_is_malloc_allowed(true);  // allow Eigen so that only the counter sees it
-    auto* p = new int(3);
+    // a direct call of the replaceable ::operator new: unlike a new-expression, the compiler may
+    // not elide it (Clang removes a `new int` whose pointer is only deleted)
+    void* volatile p = ::operator new(sizeof(int));
     n = guard.allocations();
-    delete p;
+    ::operator delete(p);
   }
   EXPECT_EQ(n, 1);
 }

@@ -47,12 +47,11 @@ using namespace spwbc;
   const Vector3 c = jacobianCenterOfMass(model, data, q);
   return J.sum() + b.sum() + c.sum() + data.M.sum() + dv.sum() + axis_data.M.sum();
 }
-#if defined(__clang__)
-// GCC compiles the six reference controllers with these flags in the build itself
-// (examples/reference_controllers), at full optimisation; instantiating one again here would only
-// repeat that work.
+#if defined(__GNUC__) && !defined(__clang__)
+// Clang compiles the six reference controllers with these flags in the build itself
+// (examples/reference_controllers; scripts/test.sh builds with Clang); GCC checks one here, RD on
+// the biped (its four contact modes). FD and DMC on top cost another 85 s of GCC front end.
 [[maybe_unused]] double instantiateController() {
-  // the generic controller template on the biped (RD, its four contact modes; tests/wbc builds the rest)
   static const auto model = robots::makeBipedModel();
   static const auto loops = robots::makeBipedLoopModel(model);
   static robots::BipedRdWbc rd(model, loops, robots::bipedParameters());

@@ -5,8 +5,8 @@ add_executable(test_locomotion test_gait_swing_footstep.cpp test_mpc.cpp test_sr
 target_link_libraries(test_locomotion PRIVATE spwbc_test_common)
 set_target_properties(test_locomotion PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)  # one translation unit
 add_test(NAME test_locomotion COMMAND test_locomotion --gtest_filter=-NoMalloc.*)
-set_tests_properties(test_locomotion PROPERTIES LABELS unit TIMEOUT 600)
+set_tests_properties(test_locomotion PROPERTIES LABELS "unit;sanitizers" TIMEOUT 600)
 add_test(NAME test_locomotion_nomalloc COMMAND test_locomotion --gtest_filter=NoMalloc.*)
-set_tests_properties(test_locomotion_nomalloc PROPERTIES LABELS nomalloc TIMEOUT 600)
+set_tests_properties(test_locomotion_nomalloc PROPERTIES LABELS "nomalloc;sanitizers" TIMEOUT 600)
 # The templates under the strict flags: strict_locomotion.cpp, compiled in the one strict
 # translation unit of tests/headers.

@@ -115,7 +115,7 @@ TEST(DenseQp, WarmStartGivesColdSolution) {
   std::normal_distribution<double> nd(0.0, 1e-3);
   spwbc::test::WorstError worst("DenseQp |x_warm - x_cold|");
   spwbc::test::WorstError worst_bad("DenseQp |x_warm(wrong ws) - x_cold|");
-  int saved = 0, cold_total = 0, warm_total = 0;
+  int cold_total = 0, warm_total = 0;
   for (int trial = 0; trial < 1000; ++trial) {
     const Sizes s = randomFeasible(qp, rng, false);
     ASSERT_EQ(qp.solve(), QpStatus::Optimal);
@@ -127,7 +127,6 @@ TEST(DenseQp, WarmStartGivesColdSolution) {
     cold_total += qp.iterations();
     ASSERT_EQ(qp.solve(ws), QpStatus::Optimal);
     warm_total += qp.iterations();
-    saved += qp.iterations() <= cold_total;
     worst.add((qp.x().head(s.n) - xc).norm() / std::max(1.0, xc.norm()));
     EXPECT_LT(kkt(qp, s).worst(), 1e-8);
     // an arbitrary (wrong) working set must still give the same solution

@@ -7,12 +7,12 @@ target_link_libraries(test_wbc PRIVATE spwbc_test_common spwbc_reference_control
 set_target_properties(test_wbc PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
 target_include_directories(test_wbc PRIVATE ${PROJECT_SOURCE_DIR}/tools ${PROJECT_SOURCE_DIR}/examples)
 add_test(NAME test_wbc COMMAND test_wbc --gtest_filter=-NoMalloc.*:BadInput.*)
-set_tests_properties(test_wbc PROPERTIES LABELS unit TIMEOUT 900)
+set_tests_properties(test_wbc PROPERTIES LABELS "unit;sanitizers" TIMEOUT 900)
 add_test(NAME test_wbc_nomalloc COMMAND test_wbc --gtest_filter=NoMalloc.*)
-set_tests_properties(test_wbc_nomalloc PROPERTIES LABELS nomalloc TIMEOUT 900)
+set_tests_properties(test_wbc_nomalloc PROPERTIES LABELS "nomalloc;sanitizers" TIMEOUT 900)
 # The bad-input table (every reference controller; statuses, clamped finite output, no heap).
 add_test(NAME bad_input_table COMMAND test_wbc --gtest_filter=BadInput.*)
-set_tests_properties(bad_input_table PROPERTIES LABELS "unit;nomalloc" TIMEOUT 900)
+set_tests_properties(bad_input_table PROPERTIES LABELS "unit;nomalloc;sanitizers" TIMEOUT 900)
 add_test(NAME hqp_replay_tool COMMAND spwbc_hqp_replay ${CMAKE_CURRENT_BINARY_DIR}/replay_rd_ds.txt)
 set_tests_properties(hqp_replay_tool PROPERTIES LABELS unit DEPENDS test_wbc)
 # User-facing compile errors are static_asserts with a sentence (compile_errors/*.cpp, syntax only).

@@ -117,6 +117,9 @@ struct Ankle2RSS1U {
   template <class Tree>
   static void addToModel(Model<Tree>& m, const Ankle2RSS1UGeometry& g, const Ankle2RSS1UInertias& in,
                          const char* const* names = nullptr) {
+    static_assert(linksPlacedAt<Tree, First, Links>(),
+                  "Ankle2RSS1U<Shank, First>: its six Links must be bodies First .. First+5 of the tree; "
+                  "append them where the tree has First bodies");
     m.setJoint(pitch, SE3(Matrix3::Identity(), g.ujoint), Vector3::UnitY(), in.cross);
     m.setJoint(roll, SE3(), Vector3::UnitX(), in.foot);
     m.setJointLimits(pitch, g.pitch_limits[0], g.pitch_limits[1], 15, 0);
@@ -152,7 +155,10 @@ struct Ankle2RSS1U {
   template <class LS>
   static void addToLoopModel(LoopModel<LS>& lm, int first_loop, const Ankle2RSS1UGeometry& g,
                              const char* name_a = "ankle_rod_a", const char* name_b = "ankle_rod_b") {
-    static_assert(LS::NL >= 2);
+    static_assert(linksPlacedAt<typename LS::Tree, First, Links>(),
+                  "Ankle2RSS1U<Shank, First>: its six Links must be bodies First .. First+5 of the tree; "
+                  "append them where the tree has First bodies");
+    static_assert(containsClosures<LS, Closures>(), "Ankle2RSS1U<Shank, First>: the loop set lacks its Closures");
     for (int i = 0; i < 2; ++i) {
       const std::size_t l = std::size_t(first_loop + i);
       lm.predPlacement[l] = SE3(Matrix3::Identity(), Vector3(0, 0, -g.rod_length[i]));

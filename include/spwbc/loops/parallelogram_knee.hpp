@@ -58,6 +58,9 @@ struct ParallelogramKnee {
   template <class Tree>
   static void addToModel(Model<Tree>& m, const ParallelogramKneeGeometry& g, Scalar shank_mass = 2.6,
                          Scalar link_mass = 0.03) {
+    static_assert(linksPlacedAt<Tree, First, Links>(),
+                  "ParallelogramKnee<Thigh, First>: its three Links must be bodies First .. First+2 of the tree; "
+                  "append them where the tree has First bodies");
     const Vector3 Y = Vector3::UnitY();
     const Scalar r = g.crank_length;
     const Vector3 ground = g.knee_center - g.motor_pivot;  // coupler vector C → S
@@ -75,6 +78,10 @@ struct ParallelogramKnee {
   template <class LS>
   static void addToLoopModel(LoopModel<LS>& lm, int loop, const ParallelogramKneeGeometry& g,
                              const char* name = "knee_parallelogram") {
+    static_assert(linksPlacedAt<typename LS::Tree, First, Links>(),
+                  "ParallelogramKnee<Thigh, First>: its three Links must be bodies First .. First+2 of the tree; "
+                  "append them where the tree has First bodies");
+    static_assert(containsClosures<LS, Closures>(), "ParallelogramKnee<Thigh, First>: the loop set lacks its Closure");
     const std::size_t l = std::size_t(loop);
     lm.predPlacement[l] = SE3(hingeFrame(), g.knee_center - g.motor_pivot);    // coupler end S
     lm.succPlacement[l] = SE3(hingeFrame(), g.crank_length * g.crank_zero_dir);  // shank arm end S

@@ -63,6 +63,41 @@ TEST(Planner, FollowsSpeedThroughWalkFastWalkRunAndStops) {
   EXPECT_EQ(l.planner.schedule.phase(), ContactPhase::DS);
 }
 
+// Stopping while the measured CoM sways sideways at the gait frequency, as stepping in place makes
+// it (±0.1-0.18 m/s in the biped's MuJoCo runs): the Stand decision reads the low-passed CoM
+// velocity, so the sway alone does not keep the robot stepping. The sway is a ±0.15 m/s square wave
+// at 1.25 Hz added to the measured lateral velocity (the body itself stops); through the 0.4 s
+// low-pass it is ±0.07 m/s, below stand_max_speed = 0.1. With the raw velocity (filter 0) the
+// planner never stands, so the test can fail.
+TEST(Planner, StopsDespiteLateralSwayOfTheMeasuredCom) {
+  for (const Scalar filter : {0.4, 0.0}) {
+    Loop& l = loop();
+    l.start();
+    l.planner.settings.stand_speed_filter = filter;
+    LocomotionCommand cmd;
+    cmd.height = 0.85;
+    cmd.velocity = Vector3(0.4, 0, 0);
+    for (int i = 0; i < 3000; ++i) l.tick(cmd);  // walking at 0.4 m/s
+    ASSERT_EQ(l.planner.schedule.gait(), GaitType::Walk);
+    cmd.velocity.setZero();
+    Scalar t_stand = -1;
+    for (int i = 0; i < 6000; ++i) {
+      l.tick(cmd);
+      l.m.pdot.y() += std::sin(2.0 * 3.141592653589793 * 1.25 * i * kDt) >= 0 ? 0.15 : -0.15;
+      if (t_stand < 0 && l.planner.schedule.gait() == GaitType::Stand) t_stand = i * kDt;
+    }
+    std::printf("[ measured ] stand_speed_filter %.1f s: Stand after %.3f s (-1: never)\n", filter, t_stand);
+    l.planner.settings.stand_speed_filter = PlannerSettings{}.stand_speed_filter;
+    if (filter > 0) {
+      EXPECT_EQ(l.planner.schedule.gait(), GaitType::Stand);
+      EXPECT_GT(t_stand, 0.0);
+      EXPECT_LT(t_stand, 4.0);
+    } else {
+      EXPECT_NE(l.planner.schedule.gait(), GaitType::Stand);
+    }
+  }
+}
+
 TEST(NoMalloc, PlannerTickWithMpcScheduleAndSwing) {
   Loop& l = loop();
   l.start();

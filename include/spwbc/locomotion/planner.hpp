@@ -44,6 +44,11 @@ struct PlannerSettings {
   Scalar max_yaw_accel = 2.0;
   Scalar freeze_phase = 0.85;  ///< the swing target is no longer moved after this swing phase
   Scalar stand_max_speed = 0.1;  ///< automatic gait: Stand only once the CoM is slower [m/s]
+  /// Time constant of the first-order low-pass of the horizontal CoM velocity that the Stand
+  /// decision compares with stand_max_speed [s]: stepping in place sways the CoM sideways by
+  /// ±0.1 m/s at the gait frequency, which the raw velocity would read as "still moving" at every
+  /// double support (the robot then steps on forever); 0.4 s passes 30 % of a 1.25 Hz sway.
+  Scalar stand_speed_filter = 0.4;
 };
 
 /// Status of one planner tick.
@@ -72,6 +77,7 @@ class LocomotionPlanner {
     meas_ = m;
     v_f_.setZero();
     w_f_ = 0.0;
+    com_vel_f_.setZero();
     tick_ = 0;
     tau_ = 0.0;
     for (int s = 0; s < 2; ++s) {
@@ -105,7 +111,9 @@ class LocomotionPlanner {
     // the CoM has slowed down (stopping from a run takes steps)
     GaitType req = cmd.automatic_gait ? selectGait(v_f_.norm(), w_f_, schedule.requested(), schedule.settings) : cmd.gait;
     const Vector3 cv = comVelocity();
-    if (req == GaitType::Stand && cmd.automatic_gait && cv.template head<2>().norm() > settings.stand_max_speed) {
+    const Scalar tf = settings.stand_speed_filter;
+    com_vel_f_ += (tf > 0.0 ? h / (tf + h) : 1.0) * (Vec<2>(cv.x(), cv.y()) - com_vel_f_);
+    if (req == GaitType::Stand && cmd.automatic_gait && com_vel_f_.norm() > settings.stand_max_speed) {
       req = GaitType::Walk;
     }
     schedule.update(h, req, meas_.contact_valid ? meas_.contact : nullptr);
@@ -230,6 +238,7 @@ class LocomotionPlanner {
   std::array<SwingTrajectory, 2> swing_{};
   std::array<bool, 2> was_contact_{{true, true}};
   Vector3 v_f_ = Vector3::Zero();
+  Vec<2> com_vel_f_ = Vec<2>::Zero();  ///< low-passed horizontal CoM velocity (the Stand decision)
   Scalar w_f_ = 0.0, height_ = 0.85, tau_ = 0.0;
   long tick_ = 0;
   PlannerStatus status_;

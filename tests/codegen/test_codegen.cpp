@@ -387,6 +387,70 @@ TEST(CodegenMujoco, Ankle2RSS1UOtherGeometry) {
   EXPECT_EQ(lm.rank_inverse, 6);
 }
 
+// The generated closed-form ankle: Ankle2RSS1UClosedForm(ankleGeometry0()) against the generic SPIK
+// on the same generated model (solveInversePosition with the foot's pitch / roll as targets), on
+// the test model whose tilted motor axes and cranks offset along them the geometry has to absorb
+// (crank pivot moved along the axis to the tip's circle). Measured 2026-12-19: 1.5e-11 rad over
+// 200 targets, the generic solver's convergence tolerance; bound 1e-10.
+TEST(Codegen, ClosedFormAnkleGeometryAgreesWithTheGenericSpik) {
+  static_assert(std::is_same_v<ankle::Ankle0, Ankle2RSS1U<0, 1>>);
+  const auto model = ankle::makeModel();
+  const auto lm = ankle::makeLoopModel(model);
+  static ankle::Data data;
+  ankle::LoopData ld;
+  const Ankle2RSS1UGeometry g = ankle::ankleGeometry0();
+  EXPECT_LT(g.assemblyError(), 1e-12);
+  const Ankle2RSS1UClosedForm cf(g);
+  std::mt19937 rng(spwbc::test::kSeed + 9);
+  std::uniform_real_distribution<Scalar> u(0.0, 1.0);
+  WorstError w("closed-form motor angles vs generic SPIK (generated ankle)");
+  int solved = 0;
+  for (int n = 0; n < 200; ++n) {  // targets inside 70 % of the joint ranges
+    const Scalar pitch = 0.7 * (g.pitch_limits[0] + (g.pitch_limits[1] - g.pitch_limits[0]) * u(rng));
+    const Scalar roll = 0.7 * (g.roll_limits[0] + (g.roll_limits[1] - g.roll_limits[0]) * u(rng));
+    Ankle2RSS1UClosedForm::Vec2 theta;
+    if (!cf.motorAngles(pitch, roll, theta)) continue;
+    Vec<ankle::Tree::NQ> q = ankle::referenceConfiguration();
+    q[ankle::Tree::idx_q[ankle::Bodies::ankle_pitch]] = pitch;
+    q[ankle::Tree::idx_q[ankle::Bodies::ankle_roll]] = roll;
+    const LoopSolverResult r = solveInversePosition(model, data, lm, ld, q);
+    if (!r.ok()) continue;
+    ++solved;
+    w.add(std::max(std::abs(q[ankle::Tree::idx_q[ankle::Bodies::motor_a]] - theta[0]),
+                   std::abs(q[ankle::Tree::idx_q[ankle::Bodies::motor_b]] - theta[1])));
+  }
+  EXPECT_GT(solved, 150);
+  EXPECT_LT(w.value(), 1e-10);
+}
+
+// The reference biped's ankles round-trip: models/biped.xml -> generated ankleGeometry0/1 = the
+// hand-written Ankle2RSS1UGeometry of robots::bipedGeometry() (MJCF's %.17g numbers: measured
+// 1.7e-17; bound 1e-14).
+TEST(Codegen, GeneratedBipedAnkleGeometryIsTheReferenceOne) {
+  static_assert(std::is_same_v<gen_biped::Ankle0, robots::BipedAnkleL> && std::is_same_v<gen_biped::Ankle1, robots::BipedAnkleR>);
+  const robots::BipedGeometry ref = robots::bipedGeometry();
+  const Ankle2RSS1UGeometry gen[2] = {gen_biped::ankleGeometry0(), gen_biped::ankleGeometry1()};
+  Scalar worst = 0;
+  for (int s = 0; s < 2; ++s) {
+    const Ankle2RSS1UGeometry &a = ref.ankle[s], &b = gen[s];
+    worst = std::max(worst, (a.ujoint - b.ujoint).cwiseAbs().maxCoeff());
+    for (int i = 0; i < 2; ++i) {
+      worst = std::max(worst, (a.crank_pivot[i] - b.crank_pivot[i]).cwiseAbs().maxCoeff());
+      worst = std::max(worst, (a.crank_axis[i] - b.crank_axis[i]).cwiseAbs().maxCoeff());
+      worst = std::max(worst, (a.crank_zero_dir[i] - b.crank_zero_dir[i]).cwiseAbs().maxCoeff());
+      worst = std::max(worst, (a.foot_attach[i] - b.foot_attach[i]).cwiseAbs().maxCoeff());
+      worst = std::max(worst, std::abs(a.crank_length[i] - b.crank_length[i]));
+      worst = std::max(worst, std::abs(a.rod_length[i] - b.rod_length[i]));
+      worst = std::max(worst, std::abs(a.motor_limits[i][0] - b.motor_limits[i][0]));
+      worst = std::max(worst, std::abs(a.motor_limits[i][1] - b.motor_limits[i][1]));
+      worst = std::max(worst, std::abs(a.pitch_limits[i] - b.pitch_limits[i]));
+      worst = std::max(worst, std::abs(a.roll_limits[i] - b.roll_limits[i]));
+    }
+  }
+  std::printf("[ measured ] generated vs hand-written biped ankle geometry: %.3g\n", worst);
+  EXPECT_LT(worst, 1e-14);
+}
+
 TEST(CodegenMujoco, BallJointAndHingeChainClosedByWeld) {
   static_assert(ball_weld::Loops::NC == 6 && ball_weld::Loops::NV_FORWARD == 6);
   Measured e;

@@ -536,8 +536,11 @@ int main(int argc, char** argv) {
   std::size_t maxVerts = 0;
   for (auto& [k, P] : polys) maxVerts = std::max(maxVerts, P.vertices.size());
 
-  // --- mechanism templates (comments only; the generic closures are used)
+  // --- mechanism templates: named in the comments; a 2RSS-1U ankle in the template's body layout,
+  // pitch about y and roll about x also gets its Ankle2RSS1UGeometry (for the closed-form IK). The
+  // generic closures are used either way.
   std::vector<std::string> templates;
+  std::vector<std::string> ankleGeometry;  // emitted functions, one per closed-form ankle
   auto isHinge = [&](int i) { return i >= 0 && B[std::size_t(i)].type == mjJNT_HINGE; };
   for (std::size_t a = 0; a < loops.size(); ++a)
     for (std::size_t c = a + 1; c < loops.size(); ++c) {
@@ -556,9 +559,53 @@ int main(int argc, char** argv) {
                       B[std::size_t(pitch)].id + " -> " + B[std::size_t(roll)].id + ", cranks " + B[std::size_t(ma)].id +
                       " / " + B[std::size_t(mc)].id + ", rods " + B[std::size_t(ra)].id + " / " + B[std::size_t(rc)].id +
                       ", loops " + la.name + " / " + lc.name + ".";
-      t += layout ? " Body layout = Ankle2RSS1U<" + std::to_string(shank) + ", " + std::to_string(pitch) +
-                        ">::Links (its closed-form IK Ankle2RSS1UClosedForm applies)."
-                  : " Body order differs from Ankle2RSS1U<Shank, First>::Links: generic closures only.";
+      const Body &bp = B[std::size_t(pitch)], &br = B[std::size_t(roll)];
+      const bool axes = bp.axis.isApprox(Vec3::UnitY(), 1e-12) && br.axis.isApprox(Vec3::UnitX(), 1e-12) &&
+                        bp.R.isApprox(Mat3::Identity(), 1e-12) && br.R.isApprox(Mat3::Identity(), 1e-12) &&
+                        br.p.norm() < 1e-12;
+      const std::string k = std::to_string(ankleGeometry.size());
+      if (layout && axes) {
+        t += " Body layout = Ankle2RSS1U<" + std::to_string(shank) + ", " + std::to_string(pitch) +
+             ">::Links, pitch about y, roll about x: Ankle" + k + " and ankleGeometry" + k +
+             "() below give its closed-form IK (spwbc::Ankle2RSS1UClosedForm).";
+        std::ostringstream g;
+        g << "/// 2RSS-1U ankle " << k << " (" << bp.id << " ... " << B[std::size_t(rc)].id
+          << "): the template whose links these bodies are, and its geometry\n"
+          << "/// (shank frame; assembled at q = 0), for spwbc::Ankle2RSS1UClosedForm(ankleGeometry" << k
+          << "()): its motorAngles(pitch, roll) are\n/// the q of " << B[std::size_t(ma)].id << " / "
+          << B[std::size_t(mc)].id << " that close the loops at those q of " << bp.id << " / " << br.id << ".\n";
+        g << "using Ankle" << k << " = spwbc::Ankle2RSS1U<" << shank << ", " << pitch << ">;\n";
+        g << "static_assert(spwbc::linksPlacedAt<Tree, " << pitch << ", Ankle" << k << "::Links>());\n";
+        g << "inline spwbc::Ankle2RSS1UGeometry ankleGeometry" << k << "() {\n  spwbc::Ankle2RSS1UGeometry g;\n";
+        g << "  g.ujoint = " << vec3(bp.p) << ";\n";
+        const int motors[2] = {ma, mc}, rods[2] = {ra, rc};
+        const Loop* ls[2] = {&la, &lc};
+        for (int i = 0; i < 2; ++i) {
+          const Body &bm = B[std::size_t(motors[i])], &bo = B[std::size_t(rods[i])];
+          // crank tip at angle 0 = the rod's joint centre; its circle's centre on the motor axis
+          const Vec3 axis = (bm.R * bm.axis).normalized();
+          const Vec3 d = bm.R * bo.p;
+          const Vec3 radial = d - d.dot(axis) * axis;
+          g << "  g.crank_pivot[" << i << "] = " << vec3(bm.p + d.dot(axis) * axis) << ";\n";
+          g << "  g.crank_axis[" << i << "] = " << vec3(axis) << ";\n";
+          g << "  g.crank_zero_dir[" << i << "] = " << vec3(radial.normalized()) << ";\n";
+          g << "  g.crank_length[" << i << "] = " << num(radial.norm()) << ";\n";
+          g << "  g.rod_length[" << i << "] = " << num(ls[i]->pp.norm()) << ";\n";
+          g << "  g.foot_attach[" << i << "] = " << vec3(ls[i]->ps) << ";\n";
+          if (bm.limited)
+            g << "  g.motor_limits[" << i << "][0] = " << num(bm.lo) << ";\n  g.motor_limits[" << i
+              << "][1] = " << num(bm.hi) << ";\n";
+          if (bm.actuated) g << "  g.motor_effort[" << i << "] = " << num(bm.effort) << ";\n";
+        }
+        if (bp.limited) g << "  g.pitch_limits[0] = " << num(bp.lo) << ";\n  g.pitch_limits[1] = " << num(bp.hi) << ";\n";
+        if (br.limited) g << "  g.roll_limits[0] = " << num(br.lo) << ";\n  g.roll_limits[1] = " << num(br.hi) << ";\n";
+        g << "  return g;\n}\n\n";
+        ankleGeometry.push_back(g.str());
+      } else {
+        t += layout ? " Body layout = Ankle2RSS1U<" + std::to_string(shank) + ", " + std::to_string(pitch) +
+                          ">::Links, but the U-joint is not pitch about y then roll about x: generic closures only."
+                    : " Body order differs from Ankle2RSS1U<Shank, First>::Links: generic closures only.";
+      }
       templates.push_back(t);
     }
   for (const Loop& l : loops) {
@@ -747,7 +794,9 @@ int main(int argc, char** argv) {
       ++k;
     }
   }
-  o << "  return c;\n}\n\n}  // namespace " << ns << "\n";
+  o << "  return c;\n}\n\n";
+  for (const std::string& g : ankleGeometry) o << g;
+  o << "}  // namespace " << ns << "\n";
 
   std::ofstream out(opt.output);
   if (!out) {

@@ -429,5 +429,54 @@ TEST(ParallelogramKnee, EquivalentToAnActuatedKneeWithUnitTransmission) {
   EXPECT_LT(wt.value(), 1e-10);
 }
 
+// The template for any common hinge axis, with the user's inertias and motor limits: the default
+// geometry turned by 0.3 rad about x (axis, points and crank direction alike) keeps the unit
+// transmission (knee = motor, coupler = -motor: 1.95e-11 rad, the forward solver's tolerance, as for
+// the y-axis knee; bound 1e-10); the model carries the given
+// inertias and limits exactly; the closure frame's z is the axis.
+TEST(ParallelogramKnee, AnyAxisWithTheUsersInertiasAndLimits) {
+  using K = ParallelogramKneeStandalone;
+  const Matrix3 Q = Eigen::AngleAxisd(0.3, Vector3::UnitX()).toRotationMatrix();
+  ParallelogramKneeGeometry g;
+  g.axis = Q * g.axis;
+  g.knee_center = Q * g.knee_center;
+  g.motor_pivot = Q * g.motor_pivot;
+  g.crank_zero_dir = Q * g.crank_zero_dir;
+  g.motor_limits[0] = -0.05;
+  g.motor_limits[1] = 2.35;
+  g.motor_effort = 120;
+  ParallelogramKneeInertias in;
+  in.shank = Inertia::FromMassComInertia(3.1, Vector3(0.01, 0, -0.15), Vector3(0.04, 0.035, 0.005).asDiagonal());
+  in.crank = Inertia::FromMassComInertia(0.08, Vector3(0.01, 0, 0.02), Vector3::Constant(2e-6).asDiagonal());
+  in.coupler = Inertia::FromMassComInertia(0.05, Vector3(0, 0, 0.04), Vector3::Constant(3e-6).asDiagonal());
+  Model<K::Tree> model;
+  model.inertia[0] = Inertia::FromMassComInertia(4.5, Vector3(0, 0, -0.15), Vector3(0.06, 0.06, 0.008).asDiagonal());
+  K::Mech::addToModel(model, g, in);
+  auto lm = K::makeLoops(g);
+  EXPECT_TRUE(lm.predPlacement[0].R.col(2).isApprox(g.axis, 1e-15));
+  EXPECT_EQ(model.inertia[1].matrix(), in.shank.matrix());
+  EXPECT_EQ(model.inertia[2].matrix(), in.crank.matrix());
+  EXPECT_EQ(model.inertia[3].matrix(), in.coupler.matrix());
+  EXPECT_EQ(model.lowerPositionLimit[1], -0.05);
+  EXPECT_EQ(model.upperPositionLimit[1], 2.35);
+  EXPECT_EQ(model.effortLimit[1], 120.0);
+  Data<K::Tree> data;
+  LoopData<K::Loops> ld;
+  const Vec<3> q0 = Vec<3>::Zero();
+  computeJointJacobians(model, data, q0);
+  computeLoopResidual(model, data, lm, ld);
+  EXPECT_LT(ld.phi.cwiseAbs().maxCoeff(), 1e-15);
+  initializeLoopModel(model, data, lm, ld, q0);
+  EXPECT_EQ(lm.rank_forward, 2);
+  WorstError wq("tilted knee: knee angle - motor angle [rad]");
+  Vec<3> q = q0;
+  for (int n = 0; n <= 46; ++n) {
+    q[1] = n * 0.05;
+    ASSERT_TRUE(solveForwardPosition(model, data, lm, ld, q).ok()) << n;
+    wq.add(std::max(std::abs(q[0] - q[1]), std::abs(q[2] + q[1])));
+  }
+  EXPECT_LT(wq.value(), 1e-10);
+}
+
 }  // namespace
 }  // namespace spwbc

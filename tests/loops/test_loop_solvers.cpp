@@ -391,13 +391,11 @@ TEST(FourBar, SingularAndUnreachableAtTheRockerLimit) {
   EXPECT_EQ(q, qBefore);
 }
 
-TEST(ParallelogramKnee, EquivalentToAnActuatedKneeWithUnitTransmission) {
-  using K = ParallelogramKneeStandalone;
-  const ParallelogramKneeGeometry g;
-  const auto model = K::makeModel(g);
-  auto lm = K::makeLoops(g);
-  Data<K::Tree> data;
-  LoopData<K::Loops> ld;
+/// The standalone knee closes at q = 0 (|φ| ≤ 1e-15) and has structural rank 2 (a planar loop).
+void expectKneeClosedAtNeutral(const Model<ParallelogramKneeStandalone::Tree>& model,
+                               LoopModel<ParallelogramKneeStandalone::Loops>& lm,
+                               Data<ParallelogramKneeStandalone::Tree>& data,
+                               LoopData<ParallelogramKneeStandalone::Loops>& ld) {
   const Vec<3> q0 = Vec<3>::Zero();
   computeJointJacobians(model, data, q0);
   computeLoopResidual(model, data, lm, ld);
@@ -405,6 +403,17 @@ TEST(ParallelogramKnee, EquivalentToAnActuatedKneeWithUnitTransmission) {
   initializeLoopModel(model, data, lm, ld, q0);
   EXPECT_EQ(lm.rank_forward, 2);
   EXPECT_EQ(lm.rank_inverse, 2);
+}
+
+TEST(ParallelogramKnee, EquivalentToAnActuatedKneeWithUnitTransmission) {
+  using K = ParallelogramKneeStandalone;
+  const ParallelogramKneeGeometry g;
+  const auto model = K::makeModel(g);
+  auto lm = K::makeLoops(g);
+  Data<K::Tree> data;
+  LoopData<K::Loops> ld;
+  expectKneeClosedAtNeutral(model, lm, data, ld);
+  const Vec<3> q0 = Vec<3>::Zero();
   WorstError wq("knee: knee angle - motor angle [rad]"), wv("knee: knee rate / motor rate - 1");
   WorstError wt("knee: tau_knee / tau_motor - 1 (loop forces)");
   Vec<3> q = q0;  // [knee, motor, coupler]
@@ -462,14 +471,9 @@ TEST(ParallelogramKnee, AnyAxisWithTheUsersInertiasAndLimits) {
   EXPECT_EQ(model.effortLimit[1], 120.0);
   Data<K::Tree> data;
   LoopData<K::Loops> ld;
-  const Vec<3> q0 = Vec<3>::Zero();
-  computeJointJacobians(model, data, q0);
-  computeLoopResidual(model, data, lm, ld);
-  EXPECT_LT(ld.phi.cwiseAbs().maxCoeff(), 1e-15);
-  initializeLoopModel(model, data, lm, ld, q0);
-  EXPECT_EQ(lm.rank_forward, 2);
+  expectKneeClosedAtNeutral(model, lm, data, ld);
   WorstError wq("tilted knee: knee angle - motor angle [rad]");
-  Vec<3> q = q0;
+  Vec<3> q = Vec<3>::Zero();
   for (int n = 0; n <= 46; ++n) {
     q[1] = n * 0.05;
     ASSERT_TRUE(solveForwardPosition(model, data, lm, ld, q).ok()) << n;

@@ -1,9 +1,10 @@
 #pragma once
 /// @file mujoco_state.hpp
-/// The one map between spwbc's state (q, v) and MuJoCo's (qpos, qvel) for any spwbc Tree whose
-/// MJCF names every body and joint after the spwbc Model (tools/mjcf_writer.hpp does). Used by the
-/// MuJoCo backend and every MuJoCo cross-check test. Addresses are looked up by name in the
-/// loaded mjModel, never assumed.
+/// The one map between spwbc's state (q, v) and MuJoCo's (qpos, qvel) for any spwbc Tree: either
+/// its MJCF names every body and joint after the spwbc Model (tools/mjcf_writer.hpp does; init),
+/// or the header was generated from the MJCF (spwbc_codegen's MujocoIndex; initFromIndex). Used
+/// by the MuJoCo backend and every MuJoCo cross-check test, generated models' included. Addresses
+/// are read from the loaded mjModel (jnt_qposadr, jnt_dofadr), never assumed.
 ///
 /// Conventions (docs/conventions.md):
 ///   spwbc q:  free-flyer [p; x y z w], ball [x y z w], hinge angle.  MuJoCo qpos: [p; w x y z], [w x y z].
@@ -46,6 +47,31 @@ class MujocoStateMap {
         return fail(std::string("no MuJoCo body with a joint named ") + model.names[b]);
       qadr_[b] = m->jnt_qposadr[joint_[b]];
       dadr_[b] = m->jnt_dofadr[joint_[b]];
+    }
+    return true;
+  }
+
+  /// From the index maps of a header generated from the same MJCF (`MujocoIndex`: body[i], joint[i]
+  /// of spwbc body i, -1 for a fixed joint). Returns false, with `error` set, if the loaded model is
+  /// not the one the header was generated from (nq, nv, body count, a joint on another body).
+  template <class Index>
+  bool initFromIndex(const mjModel* m, std::string* error = nullptr) {
+    auto fail = [&](const std::string& msg) {
+      if (error) *error = msg;
+      return false;
+    };
+    if (m->nq != NQ || m->nv != NV || Index::nq != NQ || Index::nv != NV || m->nbody != Index::nbody)
+      return fail("the MJCF is not the one the header was generated from (nq / nv / nbody)");
+    for (int i = 0; i < NB; ++i) {
+      const auto b = std::size_t(i);
+      body_[b] = Index::body[b];
+      joint_[b] = Index::joint[b];
+      const bool fixed = Tree::kinds[b] == JointKind::Fixed;
+      if (body_[b] < 1 || body_[b] >= m->nbody || (fixed != (joint_[b] < 0)) ||
+          (!fixed && (joint_[b] >= m->njnt || m->jnt_bodyid[joint_[b]] != body_[b])))
+        return fail(std::string("the generated index of body ") + std::to_string(i) + " does not match the MJCF");
+      qadr_[b] = fixed ? -1 : m->jnt_qposadr[joint_[b]];
+      dadr_[b] = fixed ? -1 : m->jnt_dofadr[joint_[b]];
     }
     return true;
   }

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "ankle.hpp"
+#include "mujoco_state.hpp"
 #include "ball_weld.hpp"
 #include "fourbar.hpp"
 #include "fourbar_reversed.hpp"
@@ -161,15 +162,9 @@ TEST(CodegenRoundTrip, BipedDynamicsLoopsAndSpikEqualReference) {
 }
 
 // ------------------------------------------------------------------------------------------------
-// Test models against MuJoCo. q/v conversion from the generated MujocoIndex maps (fixed-base
-// models: qpos is a permutation of q, qvel of v).
-
-template <class MI, class Tree>
-void toMujoco(const Vec<Tree::NQ>& q, const Vec<Tree::NV>& v, mjData* d) {
-  static_assert(!MI::has_free_flyer, "the MuJoCo cross-checks here use fixed-base models");
-  for (int i = 0; i < Tree::NQ; ++i) d->qpos[MI::qpos[std::size_t(i)]] = q[i];
-  for (int k = 0; k < Tree::NV; ++k) d->qvel[MI::dof[std::size_t(k)]] = v[k];
-}
+// Test models against MuJoCo. q/v conversion: the MuJoCo backend's MujocoStateMap, initialised
+// from the generated MujocoIndex; the comparisons below read H and C + g through the generated dof
+// permutation (fixed-base models: qvel is a permutation of v).
 
 struct Measured {
   double M = 0, bias = 0, J = 0, phi = 0, closure = 0;
@@ -187,6 +182,10 @@ void checkAgainstMujoco(const char* file, const Gen& gen, int samples, Scalar sp
   mjData* d = mj_makeData(m);
   ASSERT_EQ(m->nq, NQ);
   ASSERT_EQ(m->nv, NV);
+  static_assert(!MI::has_free_flyer, "the MuJoCo cross-checks here use fixed-base models");
+  sim::MujocoStateMap<Tree> map;
+  std::string map_error;
+  ASSERT_TRUE(map.template initFromIndex<MI>(m, &map_error)) << map_error;
   const auto model = gen.makeModel();
   const auto lm = gen.makeLoopModel(model);
   static Data<Tree> data;
@@ -215,7 +214,7 @@ void checkAgainstMujoco(const char* file, const Gen& gen, int samples, Scalar sp
       ++closed;
     }
     const Vec<NV> v = spwbc::test::randomVector<NV>(rng);
-    toMujoco<MI, Tree>(q, v, d);
+    map.toMujoco(q, v, d);
     mj_forward(m, d);
     mj_fullM(m, Mmj.data(), d->qM);
     crba(model, data, q);
@@ -449,6 +448,40 @@ TEST(Codegen, GeneratedBipedAnkleGeometryIsTheReferenceOne) {
   }
   std::printf("[ measured ] generated vs hand-written biped ankle geometry: %.3g\n", worst);
   EXPECT_LT(worst, 1e-14);
+}
+
+// The generated index maps of the biped (free-flyer base, ball joints) against the name lookup of
+// the same MJCF: the state map initialised either way has the same addresses, and converts a
+// random state to the same qpos / qvel (exactly).
+TEST(CodegenMujoco, GeneratedIndexEqualsTheNameLookup) {
+  char err[1024] = "";
+  mjModel* m = mj_loadXML((std::string(SPWBC_SOURCE_DIR) + "/models/biped.xml").c_str(), nullptr, err, sizeof(err));
+  ASSERT_NE(m, nullptr) << err;
+  const auto model = robots::makeBipedModel();
+  sim::MujocoStateMap<robots::BipedTree> by_name, by_index;
+  std::string e1, e2;
+  ASSERT_TRUE(by_name.init(m, model, &e1)) << e1;
+  ASSERT_TRUE(by_index.initFromIndex<gen_biped::MujocoIndex>(m, &e2)) << e2;
+  for (int i = 0; i < robots::BipedTree::NB; ++i) {
+    EXPECT_EQ(by_name.body(i), by_index.body(i)) << i;
+    EXPECT_EQ(by_name.qposAdr(i), by_index.qposAdr(i)) << i;
+    EXPECT_EQ(by_name.dofAdr(i), by_index.dofAdr(i)) << i;
+  }
+  std::mt19937 rng(spwbc::test::kSeed + 11);
+  Vec<39> q;
+  randomConfiguration(model, rng, q);
+  const Vec<34> v = spwbc::test::randomVector<34>(rng);
+  std::vector<mjtNum> qp1(std::size_t(m->nq)), qv1(std::size_t(m->nv)), qp2(qp1), qv2(qv1);
+  by_name.toMujoco(q, v, qp1.data(), qv1.data());
+  by_index.toMujoco(q, v, qp2.data(), qv2.data());
+  EXPECT_EQ(qp1, qp2);
+  EXPECT_EQ(qv1, qv2);
+  // a model the header was not generated from is refused
+  mjModel* other = mj_loadXML((std::string(SPWBC_SOURCE_DIR) + "/tests/codegen/ankle.xml").c_str(), nullptr, err, sizeof(err));
+  ASSERT_NE(other, nullptr) << err;
+  EXPECT_FALSE(by_index.initFromIndex<gen_biped::MujocoIndex>(other, &e2));
+  mj_deleteModel(other);
+  mj_deleteModel(m);
 }
 
 TEST(CodegenMujoco, BallJointAndHingeChainClosedByWeld) {

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "ankle.hpp"
+#include "ankle_tilted.hpp"
 #include "mujoco_state.hpp"
 #include "ball_weld.hpp"
 #include "fourbar.hpp"
@@ -389,37 +390,72 @@ TEST(CodegenMujoco, Ankle2RSS1UOtherGeometry) {
 // The generated closed-form ankle: Ankle2RSS1UClosedForm(ankleGeometry0()) against the generic SPIK
 // on the same generated model (solveInversePosition with the foot's pitch / roll as targets), on
 // the test model whose tilted motor axes and cranks offset along them the geometry has to absorb
-// (crank pivot moved along the axis to the tip's circle). Measured 2026-12-19: 1.5e-11 rad over
-// 200 targets, the generic solver's convergence tolerance; bound 1e-10.
-TEST(Codegen, ClosedFormAnkleGeometryAgreesWithTheGenericSpik) {
-  static_assert(std::is_same_v<ankle::Ankle0, Ankle2RSS1U<0, 1>>);
-  const auto model = ankle::makeModel();
-  const auto lm = ankle::makeLoopModel(model);
-  static ankle::Data data;
-  ankle::LoopData ld;
-  const Ankle2RSS1UGeometry g = ankle::ankleGeometry0();
+// (crank pivot moved along the axis to the tip's circle), and on the same with its U-joint axes
+// tilted off y and x. Measured 2026-12-19: 1.5e-11 rad over 200 targets each, the generic
+// solver's convergence tolerance; bound 1e-10.
+template <class Ns>
+void expectClosedFormEqualsGenericSpik(const char* name) {
+  using Tree = typename Ns::Tree;
+  const auto model = Ns::makeModel();
+  const auto lm = Ns::makeLoopModel(model);
+  static typename Ns::Data data;
+  typename Ns::LoopData ld;
+  const Ankle2RSS1UGeometry g = Ns::geometry();
   EXPECT_LT(g.assemblyError(), 1e-12);
   const Ankle2RSS1UClosedForm cf(g);
   std::mt19937 rng(spwbc::test::kSeed + 9);
   std::uniform_real_distribution<Scalar> u(0.0, 1.0);
-  WorstError w("closed-form motor angles vs generic SPIK (generated ankle)");
+  WorstError w(std::string(name) + ": closed-form motor angles vs generic SPIK");
   int solved = 0;
   for (int n = 0; n < 200; ++n) {  // targets inside 70 % of the joint ranges
     const Scalar pitch = 0.7 * (g.pitch_limits[0] + (g.pitch_limits[1] - g.pitch_limits[0]) * u(rng));
     const Scalar roll = 0.7 * (g.roll_limits[0] + (g.roll_limits[1] - g.roll_limits[0]) * u(rng));
     Ankle2RSS1UClosedForm::Vec2 theta;
     if (!cf.motorAngles(pitch, roll, theta)) continue;
-    Vec<ankle::Tree::NQ> q = ankle::referenceConfiguration();
-    q[ankle::Tree::idx_q[ankle::Bodies::ankle_pitch]] = pitch;
-    q[ankle::Tree::idx_q[ankle::Bodies::ankle_roll]] = roll;
+    Vec<Tree::NQ> q = Ns::referenceConfiguration();
+    q[Tree::idx_q[1]] = pitch;  // bodies 1 .. 6: pitch, roll, motor_a, rod_a, motor_b, rod_b
+    q[Tree::idx_q[2]] = roll;
     const LoopSolverResult r = solveInversePosition(model, data, lm, ld, q);
     if (!r.ok()) continue;
     ++solved;
-    w.add(std::max(std::abs(q[ankle::Tree::idx_q[ankle::Bodies::motor_a]] - theta[0]),
-                   std::abs(q[ankle::Tree::idx_q[ankle::Bodies::motor_b]] - theta[1])));
+    w.add(std::max(std::abs(q[Tree::idx_q[3]] - theta[0]), std::abs(q[Tree::idx_q[5]] - theta[1])));
   }
   EXPECT_GT(solved, 150);
   EXPECT_LT(w.value(), 1e-10);
+  // the closed-form actuator Jacobian against central differences of its motor angles (h = 1e-6:
+  // truncation ~1e-12, roundoff ~1e-10; measured 3.3e-10 / 3.7e-10; bound 3e-9)
+  const Scalar p0 = 0.2, r0 = -0.1, h = 1e-6;
+  Ankle2RSS1UClosedForm::Vec2 t0, tp, tm;
+  Ankle2RSS1UClosedForm::Mat2 J, Jfd;
+  ASSERT_TRUE(cf.motorAngles(p0, r0, t0) && cf.jacobian(p0, r0, t0, J));
+  ASSERT_TRUE(cf.motorAngles(p0 + h, r0, tp) && cf.motorAngles(p0 - h, r0, tm));
+  Jfd.col(0) = (tp - tm) / (2 * h);
+  ASSERT_TRUE(cf.motorAngles(p0, r0 + h, tp) && cf.motorAngles(p0, r0 - h, tm));
+  Jfd.col(1) = (tp - tm) / (2 * h);
+  std::printf("[ measured ] %s: closed-form J vs central differences %.3g\n", name, (J - Jfd).cwiseAbs().maxCoeff());
+  EXPECT_LT((J - Jfd).cwiseAbs().maxCoeff(), 3e-9);
+}
+#define SPWBC_ANKLE_NS(ns)                                                                  \
+  struct ns##_ankle {                                                                       \
+    using Tree = ns::Tree;                                                                  \
+    using Data = ns::Data;                                                                  \
+    using LoopData = ns::LoopData;                                                          \
+    static ns::Model makeModel() { return ns::makeModel(); }                                \
+    static ns::LoopModel makeLoopModel(const ns::Model& m) { return ns::makeLoopModel(m); } \
+    static Vec<ns::Tree::NQ> referenceConfiguration() { return ns::referenceConfiguration(); } \
+    static Ankle2RSS1UGeometry geometry() { return ns::ankleGeometry0(); }                  \
+  };
+SPWBC_ANKLE_NS(ankle)
+SPWBC_ANKLE_NS(ankle_tilted)
+#undef SPWBC_ANKLE_NS
+
+TEST(Codegen, ClosedFormAnkleGeometryAgreesWithTheGenericSpik) {
+  static_assert(std::is_same_v<ankle::Ankle0, Ankle2RSS1U<0, 1>> && std::is_same_v<ankle_tilted::Ankle0, Ankle2RSS1U<0, 1>>);
+  static_assert(ankle::Bodies::ankle_pitch == 1 && ankle::Bodies::motor_a == 3 && ankle::Bodies::motor_b == 5);
+  expectClosedFormEqualsGenericSpik<ankle_ankle>("ankle.xml");
+  expectClosedFormEqualsGenericSpik<ankle_tilted_ankle>("ankle_tilted.xml");
+  EXPECT_GT((ankle_tilted::ankleGeometry0().pitch_axis - Vector3::UnitY()).norm(), 0.1);  // really tilted
+  EXPECT_GT((ankle_tilted::ankleGeometry0().roll_axis - Vector3::UnitX()).norm(), 0.1);
 }
 
 // The reference biped's ankles round-trip: models/biped.xml -> generated ankleGeometry0/1 = the

@@ -560,13 +560,14 @@ int main(int argc, char** argv) {
                       " / " + B[std::size_t(mc)].id + ", rods " + B[std::size_t(ra)].id + " / " + B[std::size_t(rc)].id +
                       ", loops " + la.name + " / " + lc.name + ".";
       const Body &bp = B[std::size_t(pitch)], &br = B[std::size_t(roll)];
-      const bool axes = bp.axis.isApprox(Vec3::UnitY(), 1e-12) && br.axis.isApprox(Vec3::UnitX(), 1e-12) &&
-                        bp.R.isApprox(Mat3::Identity(), 1e-12) && br.R.isApprox(Mat3::Identity(), 1e-12) &&
+      // the template's U-joint: the cross at the pitch joint, the foot (roll) frame at its centre,
+      // neither rotated against its parent (the axes themselves may point anywhere)
+      const bool axes = bp.R.isApprox(Mat3::Identity(), 1e-12) && br.R.isApprox(Mat3::Identity(), 1e-12) &&
                         br.p.norm() < 1e-12;
       const std::string k = std::to_string(ankleGeometry.size());
       if (layout && axes) {
         t += " Body layout = Ankle2RSS1U<" + std::to_string(shank) + ", " + std::to_string(pitch) +
-             ">::Links, pitch about y, roll about x: Ankle" + k + " and ankleGeometry" + k +
+             ">::Links: Ankle" + k + " and ankleGeometry" + k +
              "() below give its closed-form IK (spwbc::Ankle2RSS1UClosedForm).";
         std::ostringstream g;
         g << "/// 2RSS-1U ankle " << k << " (" << bp.id << " ... " << B[std::size_t(rc)].id
@@ -578,6 +579,8 @@ int main(int argc, char** argv) {
         g << "static_assert(spwbc::linksPlacedAt<Tree, " << pitch << ", Ankle" << k << "::Links>());\n";
         g << "inline spwbc::Ankle2RSS1UGeometry ankleGeometry" << k << "() {\n  spwbc::Ankle2RSS1UGeometry g;\n";
         g << "  g.ujoint = " << vec3(bp.p) << ";\n";
+        g << "  g.pitch_axis = " << vec3(bp.axis.normalized()) << ";\n";
+        g << "  g.roll_axis = " << vec3(br.axis.normalized()) << ";\n";
         const int motors[2] = {ma, mc}, rods[2] = {ra, rc};
         const Loop* ls[2] = {&la, &lc};
         for (int i = 0; i < 2; ++i) {
@@ -603,7 +606,7 @@ int main(int argc, char** argv) {
         ankleGeometry.push_back(g.str());
       } else {
         t += layout ? " Body layout = Ankle2RSS1U<" + std::to_string(shank) + ", " + std::to_string(pitch) +
-                          ">::Links, but the U-joint is not pitch about y then roll about x: generic closures only."
+                          ">::Links, but the U-joint's frames are rotated or offset: generic closures only."
                     : " Body order differs from Ankle2RSS1U<Shank, First>::Links: generic closures only.";
       }
       templates.push_back(t);

@@ -30,6 +30,8 @@ namespace spwbc {
 /// Geometry of one 2RSS-1U ankle, assembled (loops closed) at motor angles 0, pitch = roll = 0.
 struct Ankle2RSS1UGeometry {
   Vector3 ujoint = Vector3(0, 0, -0.38);                                   ///< U-joint centre, shank frame
+  Vector3 pitch_axis = Vector3::UnitY();  ///< U-joint's first axis, shank frame (unit)
+  Vector3 roll_axis = Vector3::UnitX();   ///< its second axis, in the pitch (cross) body's frame (unit)
   Vector3 crank_pivot[2] = {Vector3(0, 0.035, -0.08), Vector3(0, -0.035, -0.18)};  ///< motor pivots, shank frame
   Vector3 crank_axis[2] = {Vector3::UnitY(), Vector3::UnitY()};           ///< motor axes, shank frame (unit)
   Vector3 crank_zero_dir[2] = {-Vector3::UnitX(), -Vector3::UnitX()};     ///< crank direction at angle 0 (⟂ axis)
@@ -120,8 +122,8 @@ struct Ankle2RSS1U {
     static_assert(linksPlacedAt<Tree, First, Links>(),
                   "Ankle2RSS1U<Shank, First>: its six Links must be bodies First .. First+5 of the tree; "
                   "append them where the tree has First bodies");
-    m.setJoint(pitch, SE3(Matrix3::Identity(), g.ujoint), Vector3::UnitY(), in.cross);
-    m.setJoint(roll, SE3(), Vector3::UnitX(), in.foot);
+    m.setJoint(pitch, SE3(Matrix3::Identity(), g.ujoint), g.pitch_axis, in.cross);
+    m.setJoint(roll, SE3(), g.roll_axis, in.foot);
     m.setJointLimits(pitch, g.pitch_limits[0], g.pitch_limits[1], 15, 0);
     m.setJointLimits(roll, g.roll_limits[0], g.roll_limits[1], 15, 0);
     for (int i = 0; i < 2; ++i) {
@@ -197,14 +199,14 @@ struct Ankle2RSS1UStandalone {
 
 /// Closed-form kinematics of a 2RSS-1U ankle (after Zhou & Tsagarakis 2018), from the geometry only.
 ///
-/// Foot orientation R(p, r) = Ry(p) Rx(r); attachment point A_i = u + R f_i; crank tip
-/// T_i(θ) = P_i + c_i (cosθ e_i + sinθ w_i) with e_i the zero direction and w_i = axis_i × e_i.
+/// Foot orientation R(p, r) = exp(p [a_p]×) exp(r [a_r]×) (= Ry(p) Rx(r) for the default axes);
+/// attachment point A_i = u + R f_i; crank tip T_i(θ) = P_i + c_i (cosθ e_i + sinθ w_i) with e_i the zero direction and w_i = axis_i × e_i.
 /// The rod constraint |A_i - T_i(θ_i)|² = L_i² with d = A_i - P_i expands to
 ///     a cosθ + b sinθ = k,   a = d·e_i,  b = d·w_i,  k = (|d|² + c_i² - L_i²) / (2 c_i),
 /// so θ_i = atan2(b, a) ± acos(k / √(a² + b²)) (unreachable if |k| > √(a² + b²)); the sign is the
 /// branch that gives θ ≈ 0 at the assembly pose. Differentiating G_i = |A_i - T_i|² - L_i² = 0:
 ///     θ̇_i = [ρ_i·∂A_i/∂p, ρ_i·∂A_i/∂r] / (ρ_i·∂T_i/∂θ) · [ṗ; ṙ],   ρ_i = A_i - T_i,
-///     ∂A/∂p = y × (R f),  ∂A/∂r = (Ry x) × (R f),  ∂T/∂θ = c (-sinθ e + cosθ w),
+///     ∂A/∂p = a_p × (R f),  ∂A/∂r = (R_p a_r) × (R f),  ∂T/∂θ = c (-sinθ e + cosθ w),
 /// i.e. θ̇ = J [ṗ; ṙ] and, by virtual power with massless rods, τ_serial = Jᵀ τ_motor.
 class Ankle2RSS1UClosedForm {
  public:
@@ -222,9 +224,10 @@ class Ankle2RSS1UClosedForm {
     }
   }
 
-  /// Foot rotation in the shank frame.
-  static Matrix3 footRotation(Scalar pitch, Scalar roll) {
-    return (Eigen::AngleAxis<Scalar>(pitch, Vector3::UnitY()) * Eigen::AngleAxis<Scalar>(roll, Vector3::UnitX()))
+  /// Foot rotation in the shank frame: R = exp(pitch [a_p]×) exp(roll [a_r]×) (a_p, a_r the
+  /// geometry's pitch / roll axes; y and x by default: R = Ry(pitch) Rx(roll)).
+  Matrix3 footRotation(Scalar pitch, Scalar roll) const {
+    return (Eigen::AngleAxis<Scalar>(pitch, g_.pitch_axis) * Eigen::AngleAxis<Scalar>(roll, g_.roll_axis))
         .toRotationMatrix();
   }
   Vector3 attach(int i, Scalar pitch, Scalar roll) const { return g_.ujoint + footRotation(pitch, roll) * g_.foot_attach[i]; }
@@ -245,7 +248,7 @@ class Ankle2RSS1UClosedForm {
   /// Actuator Jacobian θ̇ = J [ṗ; ṙ] at (pitch, roll) with motor angles θ (from motorAngles).
   /// Returns false at a transmission singularity (a crank tip moving perpendicular to its rod).
   bool jacobian(Scalar pitch, Scalar roll, const Vec2& theta, Mat2& J) const {
-    const Matrix3 Ry = Eigen::AngleAxis<Scalar>(pitch, Vector3::UnitY()).toRotationMatrix();
+    const Matrix3 Rp = Eigen::AngleAxis<Scalar>(pitch, g_.pitch_axis).toRotationMatrix();
     const Matrix3 R = footRotation(pitch, roll);
     for (int i = 0; i < 2; ++i) {
       const Vector3 Rf = R * g_.foot_attach[i];
@@ -254,8 +257,8 @@ class Ankle2RSS1UClosedForm {
       const Vector3 dT = g_.crank_length[i] * (-std::sin(theta[i]) * e + std::cos(theta[i]) * w);
       const Scalar den = rho.dot(dT);
       if (std::abs(den) < 1e-9 * rho.norm() * g_.crank_length[i]) return false;
-      J(i, 0) = rho.dot(Vector3::UnitY().cross(Rf)) / den;
-      J(i, 1) = rho.dot((Ry * Vector3::UnitX()).cross(Rf)) / den;
+      J(i, 0) = rho.dot(g_.pitch_axis.cross(Rf)) / den;          // ∂(R f)/∂pitch = a_p × R f
+      J(i, 1) = rho.dot((Rp * g_.roll_axis).cross(Rf)) / den;    // ∂(R f)/∂roll = (R_p a_r) × R f
     }
     return true;
   }

@@ -3,7 +3,7 @@
 /// The humanoid (robots/humanoid.hpp: parallelogram knees, 2RSS-1U ankles, 4-DoF arms) as a
 /// whole-body-control description, and its FD-WBC, RD-WBC and DMC from the one template wbc::Wbc.
 /// It follows docs/wbc.md's "add your own robot" steps: frames (pelvis, soles, hands), two 4-vertex
-/// sole contacts, the biped modes, and Table I's stack with an arm posture task at level 2.
+/// sole contacts, the biped modes, and Table I's stack with an arm posture task at level 1 (beside the body task).
 #include "spwbc/robots/humanoid_loops.hpp"
 #include "spwbc/wbc/contact_phase.hpp"
 #include "spwbc/wbc/controller.hpp"
@@ -43,12 +43,19 @@ inline wbc::RobotParameters<HumanoidDescription> humanoidParameters() {
   return p;
 }
 
-/// Level 2: the arms hold their posture (References::q).
+/// The arms hold their posture (References::q), at level 1 beside the body task: at level 2 the
+/// body task (level 1) was free to swing the arms to correct the pelvis after an impact, and did,
+/// until a shoulder passed 1.5 × its velocity limit (safe mode, fall at the first Fig. 9 drop).
 using HumanoidArmPosture =
     wbc::JointPosture<HumanoidBodies::shoulder_pitch[0], HumanoidBodies::shoulder_roll[0], HumanoidBodies::shoulder_yaw[0],
                       HumanoidBodies::elbow[0], HumanoidBodies::shoulder_pitch[1], HumanoidBodies::shoulder_roll[1],
                       HumanoidBodies::shoulder_yaw[1], HumanoidBodies::elbow[1]>;
-using HumanoidStack = wbc::TableIStack<HumanoidFrames::pelvis, HumanoidArmPosture>;
+/// Table I with the arm posture at level 1.
+using HumanoidStack =
+    wbc::TaskStack<wbc::TaskLevel<wbc::FloatingBaseDynamics, wbc::ContactNoSlip, wbc::LoopAcceleration,
+                                  wbc::ActuatorTorqueLimits, wbc::FrictionPyramid>,
+                   wbc::TaskLevel<wbc::PassiveZeroTorque, wbc::FrameTask<HumanoidFrames::pelvis>, HumanoidArmPosture>,
+                   wbc::TaskLevel<wbc::OpenContactTracking, wbc::ContactWrenchTracking, wbc::LoopForceMinimisation>>;
 template <wbc::Formulation F>
 using HumanoidWbc = wbc::Wbc<HumanoidDescription, F, HumanoidStack>;
 using HumanoidFdWbc = HumanoidWbc<wbc::Formulation::FD>;

@@ -114,14 +114,20 @@ struct Ankle2RSS1U {
     return R;  // identity when the rod hangs straight down (the reference biped)
   }
 
+  /// The template's links must be bodies First, First + 1, ... of Tree (mechanism.hpp).
+  template <class Tree>
+  static constexpr void checkPlacement() {
+    static_assert(linksPlacedAt<Tree, First, Links>(),
+                  "Ankle2RSS1U<Shank, First>: its six Links must be bodies First .. First+5 of the tree; "
+                  "append them where the tree has First bodies");
+  }
+
   /// Joint placements, axes, inertias (the user's, copied), limits (per motor from g) and names
   /// (if given) of the ankle's six bodies.
   template <class Tree>
   static void addToModel(Model<Tree>& m, const Ankle2RSS1UGeometry& g, const Ankle2RSS1UInertias& in,
                          const char* const* names = nullptr) {
-    static_assert(linksPlacedAt<Tree, First, Links>(),
-                  "Ankle2RSS1U<Shank, First>: its six Links must be bodies First .. First+5 of the tree; "
-                  "append them where the tree has First bodies");
+    checkPlacement<Tree>();
     m.setJoint(pitch, SE3(Matrix3::Identity(), g.ujoint), g.pitch_axis, in.cross);
     m.setJoint(roll, SE3(), g.roll_axis, in.foot);
     m.setJointLimits(pitch, g.pitch_limits[0], g.pitch_limits[1], 15, 0);
@@ -157,9 +163,7 @@ struct Ankle2RSS1U {
   template <class LS>
   static void addToLoopModel(LoopModel<LS>& lm, int first_loop, const Ankle2RSS1UGeometry& g,
                              const char* name_a = "ankle_rod_a", const char* name_b = "ankle_rod_b") {
-    static_assert(linksPlacedAt<typename LS::Tree, First, Links>(),
-                  "Ankle2RSS1U<Shank, First>: its six Links must be bodies First .. First+5 of the tree; "
-                  "append them where the tree has First bodies");
+    checkPlacement<typename LS::Tree>();
     static_assert(containsClosures<LS, Closures>(), "Ankle2RSS1U<Shank, First>: the loop set lacks its Closures");
     for (int i = 0; i < 2; ++i) {
       const std::size_t l = std::size_t(first_loop + i);

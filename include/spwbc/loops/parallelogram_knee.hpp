@@ -85,12 +85,18 @@ struct ParallelogramKnee {
     return R;
   }
 
-  /// Placements, axes, the user's inertias and the limits of the knee's three bodies.
+  /// The template's links must be bodies First, First + 1, ... of Tree (mechanism.hpp).
   template <class Tree>
-  static void addToModel(Model<Tree>& m, const ParallelogramKneeGeometry& g, const ParallelogramKneeInertias& in) {
+  static constexpr void checkPlacement() {
     static_assert(linksPlacedAt<Tree, First, Links>(),
                   "ParallelogramKnee<Thigh, First>: its three Links must be bodies First .. First+2 of the tree; "
                   "append them where the tree has First bodies");
+  }
+
+  /// Placements, axes, the user's inertias and the limits of the knee's three bodies.
+  template <class Tree>
+  static void addToModel(Model<Tree>& m, const ParallelogramKneeGeometry& g, const ParallelogramKneeInertias& in) {
+    checkPlacement<Tree>();
     const Vector3 a = g.axis.normalized();
     m.setJoint(knee, SE3(Matrix3::Identity(), g.knee_center), a, in.shank);
     m.setJoint(motor, SE3(Matrix3::Identity(), g.motor_pivot), a, in.crank);
@@ -109,9 +115,7 @@ struct ParallelogramKnee {
   template <class LS>
   static void addToLoopModel(LoopModel<LS>& lm, int loop, const ParallelogramKneeGeometry& g,
                              const char* name = "knee_parallelogram") {
-    static_assert(linksPlacedAt<typename LS::Tree, First, Links>(),
-                  "ParallelogramKnee<Thigh, First>: its three Links must be bodies First .. First+2 of the tree; "
-                  "append them where the tree has First bodies");
+    checkPlacement<typename LS::Tree>();
     static_assert(containsClosures<LS, Closures>(), "ParallelogramKnee<Thigh, First>: the loop set lacks its Closure");
     const std::size_t l = std::size_t(loop);
     const Matrix3 H = hingeFrame(g.axis);

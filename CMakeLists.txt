@@ -9,6 +9,10 @@ endif()
 option(SPWBC_BUILD_TESTS "Build the spwbc tests" ${PROJECT_IS_TOP_LEVEL})
 option(SPWBC_BUILD_BENCHMARKS "Build the spwbc benchmarks" ${PROJECT_IS_TOP_LEVEL})
 option(SPWBC_BUILD_EXAMPLES "Build the spwbc examples" ${PROJECT_IS_TOP_LEVEL})
+# The unit-test binaries (every CTest labelled `sanitizers`: the layers, test_wbc, test_locomotion).
+# scripts/test.sh builds them once, under ASan + UBSan in build-asan/, and turns them off in its
+# Release tree build/, which keeps the MuJoCo, simulation, header and install tests.
+option(SPWBC_BUILD_UNIT_TESTS "Build the unit-test binaries (with SPWBC_BUILD_TESTS)" ON)
 
 find_package(Eigen3 3.4 REQUIRED CONFIG)
 set(CMAKE_CXX_EXTENSIONS OFF)

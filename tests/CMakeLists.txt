@@ -19,6 +19,13 @@ target_compile_options(spwbc_test_common PUBLIC -O1)
 # included file" for GCC's -Wsubobject-linkage, a false alarm inside one translation unit.
 target_compile_options(spwbc_test_common PUBLIC $<$<CXX_COMPILER_ID:GNU>:-Wno-subobject-linkage>)
 
+# The unit-test binaries: their CTests (and those of test_wbc and test_locomotion) carry the label
+# `sanitizers`; scripts/test_sanitizers.sh builds exactly these targets under ASan + UBSan
+# (build-asan/) and runs `ctest -L sanitizers` there (keep its target list in step with this one).
+# With SPWBC_BUILD_UNIT_TESTS=OFF (scripts/test.sh's Release tree) none of them is built.
+set(SPWBC_SANITIZED_BINARIES spwbc_tests_dynamics spwbc_tests_loops spwbc_tests_qp spwbc_tests_hardware
+    spwbc_tests_estimation)
+
 # The tests of one layer share one executable built as a unity build: all its sources in one
 # translation unit, so that the robot models, algorithms and solvers they all instantiate compile
 # once per layer instead of once per file (compile cost: docs/benchmarks.md). Each source is still
@@ -26,6 +33,9 @@ target_compile_options(spwbc_test_common PUBLIC $<$<CXX_COMPILER_ID:GNU>:-Wno-su
 #
 # spwbc_test_binary(<binary>): the libraries its tests need come with spwbc_add_gtest(... LIBS).
 function(spwbc_test_binary binary)
+  if(binary IN_LIST SPWBC_SANITIZED_BINARIES AND NOT SPWBC_BUILD_UNIT_TESTS)
+    return()
+  endif()
   add_executable(${binary})
   target_link_libraries(${binary} PRIVATE spwbc_test_common)
   set_target_properties(${binary} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
@@ -36,6 +46,9 @@ endfunction()
 # the CTest <name> runs the GoogleTest suites they define.
 function(spwbc_add_gtest name)
   cmake_parse_arguments(ARG "" "BINARY" "SOURCES;LABELS;LIBS" ${ARGN})
+  if(ARG_BINARY IN_LIST SPWBC_SANITIZED_BINARIES AND NOT SPWBC_BUILD_UNIT_TESTS)
+    return()
+  endif()
   if(NOT ARG_BINARY)
     add_executable(${name} ${ARG_SOURCES})
     target_link_libraries(${name} PRIVATE spwbc_test_common ${ARG_LIBS})
@@ -72,12 +85,6 @@ function(spwbc_add_gtest name)
   endif()
   set_tests_properties(${name} PROPERTIES LABELS "${_labels}" TIMEOUT 600)
 endfunction()
-
-# The CTests of these binaries (and of test_wbc, test_locomotion and three biped_sim runs) carry
-# the label `sanitizers`: scripts/test_sanitizers.sh builds exactly those targets under ASan + UBSan
-# (build-asan/) and runs `ctest -L sanitizers` there; keep its target list in step with this one.
-set(SPWBC_SANITIZED_BINARIES spwbc_tests_dynamics spwbc_tests_loops spwbc_tests_qp spwbc_tests_hardware
-    spwbc_tests_estimation)
 
 # The layer binaries (created here: a layer's MuJoCo tests live in several directories).
 spwbc_test_binary(spwbc_tests_dynamics)

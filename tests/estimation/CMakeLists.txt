@@ -4,7 +4,9 @@
 spwbc_add_gtest(test_estimation SOURCES test_estimation.cpp LABELS unit LIBS spwbc_reference_controllers
                 BINARY spwbc_tests_estimation)
 spwbc_add_gtest(test_estimation_nomalloc SOURCES test_estimation_nomalloc.cpp LABELS nomalloc BINARY spwbc_tests_estimation)
-target_include_directories(spwbc_tests_estimation PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+if(TARGET spwbc_tests_estimation)
+  target_include_directories(spwbc_tests_estimation PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+endif()
 
 # The estimator on simulated sensors beside the RD-WBC controller in MuJoCo (label `mujoco`):
 # needs MuJoCo and the examples' controller library (examples/sim: spwbc_sim, with the controllers of spwbc_reference_controllers).

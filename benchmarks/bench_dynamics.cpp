@@ -17,6 +17,8 @@
 
 #ifdef SPWBC_BENCH_MUJOCO
 #include <mujoco/mujoco.h>
+
+#include "sim/mujoco_state.hpp"  // examples/: the one spwbc <-> MuJoCo state map
 #endif
 
 using namespace spwbc;
@@ -28,12 +30,12 @@ constexpr int NQ = BipedTree::NQ, NV = BipedTree::NV, NB = BipedTree::NB;
 
 #ifdef SPWBC_BENCH_MUJOCO
 /// models/biped.xml loaded with equalities and contacts off (the plain tree dynamics spwbc
-/// computes), and the 64 states in MuJoCo's coordinates. The map (see tests/mujoco): qpos stores
-/// quaternions (w, x, y, z); the free joint's qvel is [ṗ (world) = R v_b; ω_b]; qacc = P v̇ + Ṗ v with
-/// Ṗ v = R (ω_b × v_b) in the free joint's linear slots.
+/// computes), and the 64 states in MuJoCo's coordinates, converted by the map the backend and the
+/// tests use (examples/sim/mujoco_state.hpp): qpos, qvel = P v and qacc = P v̇ + Ṗ v.
 struct Mujoco {
   mjModel* m = nullptr;
   mjData* d = nullptr;
+  sim::MujocoStateMap<BipedTree> map;
   std::array<int, NB> body{};
   std::array<std::array<double, NQ>, kStates> qpos{};
   std::array<std::array<double, NV>, kStates> qvel{}, qacc{};
@@ -42,46 +44,16 @@ struct Mujoco {
   bool load(const Model<BipedTree>& model) {
     char err[1024] = "";
     m = mj_loadXML(SPWBC_SOURCE_DIR "/models/biped.xml", nullptr, err, sizeof(err));
-    if (!m || m->nq != NQ || m->nv != NV) return false;
+    if (!m || !map.init(m, model)) return false;
     m->opt.disableflags |= mjDSBL_EQUALITY | mjDSBL_CONTACT;
     d = mj_makeData(m);
-    for (int i = 0; i < NB; ++i) body[std::size_t(i)] = mj_name2id(m, mjOBJ_BODY, model.names[std::size_t(i)]);
+    for (int i = 0; i < NB; ++i) body[std::size_t(i)] = map.body(i);
     return true;
   }
-  void convert(const Model<BipedTree>& model, int k, const Vec<NQ>& q, const Vec<NV>& v, const Vec<NV>& a) {
-    auto& P = qpos[std::size_t(k)];
-    auto& V = qvel[std::size_t(k)];
-    auto& A = qacc[std::size_t(k)];
-    for (int i = 0; i < NB; ++i) {
-      const auto b = std::size_t(i);
-      const int j = mj_name2id(m, mjOBJ_JOINT, model.names[b]);
-      const int iq = BipedTree::idx_q[b], iv = BipedTree::idx_v[b];
-      const auto qa = std::size_t(m->jnt_qposadr[j]), da = std::size_t(m->jnt_dofadr[j]);
-      switch (BipedTree::kinds[b]) {
-        case JointKind::Revolute:
-          P[qa] = q[iq], V[da] = v[iv], A[da] = a[iv];
-          break;
-        case JointKind::Spherical:
-          P[qa] = q[iq + 3];
-          for (std::size_t c = 0; c < 3; ++c) P[qa + 1 + c] = q[iq + int(c)];
-          for (std::size_t c = 0; c < 3; ++c) V[da + c] = v[iv + int(c)], A[da + c] = a[iv + int(c)];
-          break;
-        case JointKind::FreeFlyer: {
-          const Matrix3 R = Quaternion(q[iq + 6], q[iq + 3], q[iq + 4], q[iq + 5]).normalized().toRotationMatrix();
-          const Vector3 w = v.segment<3>(iv), vb = v.segment<3>(iv + 3);
-          const Vector3 pd = R * vb, pdd = R * (a.segment<3>(iv + 3) + w.cross(vb));
-          for (std::size_t c = 0; c < 3; ++c) {
-            P[qa + c] = q[iq + int(c)];
-            P[qa + 4 + c] = q[iq + 3 + int(c)];
-            V[da + c] = pd[int(c)], V[da + 3 + c] = w[int(c)];
-            A[da + c] = pdd[int(c)], A[da + 3 + c] = a[iv + int(c)];
-          }
-          P[qa + 3] = q[iq + 6];
-          break;
-        }
-        case JointKind::Fixed: break;
-      }
-    }
+  void convert(int k, const Vec<NQ>& q, const Vec<NV>& v, const Vec<NV>& a) {
+    const auto kk = std::size_t(k);
+    map.toMujoco(q, v, qpos[kk].data(), qvel[kk].data());
+    Eigen::Map<Vec<NV>>(qacc[kk].data()) = map.velocityMap(q) * a + map.velocityMapDotTimes(q, v);
   }
   void set(std::size_t k) {
     mju_copy(d->qpos, qpos[k].data(), NQ);
@@ -120,13 +92,20 @@ struct States {
     have_mj = mj.load(model);
     if (have_mj)
       for (int k = 0; k < kStates; ++k)
-        mj.convert(model, k, q[std::size_t(k)], v[std::size_t(k)], a[std::size_t(k)]);
+        mj.convert(k, q[std::size_t(k)], v[std::size_t(k)], a[std::size_t(k)]);
 #endif
   }
 };
 States& S() {
   static States s;
   return s;
+}
+bool haveMujoco() {
+#ifdef SPWBC_BENCH_MUJOCO
+  return S().have_mj;
+#else
+  return false;
+#endif
 }
 
 /// Every case, so that main can fix their iteration counts.
@@ -420,7 +399,8 @@ class RatioReporter : public benchmark::ConsoleReporter {
       const double a = time(p.ours), b = time(p.mujoco);
       if (a < 0) continue;
       if (b < 0)
-        std::printf("%-22s %10.1f %-20s %10s %7s  %s\n", p.ours, a, p.mujoco, "-", "-", "(MuJoCo not built)");
+        std::printf("%-22s %10.1f %-20s %10s %7s  %s\n", p.ours, a, p.mujoco, "-", "-",
+                    haveMujoco() ? "(MuJoCo case not run: --benchmark_filter)" : "(MuJoCo not built or models/biped.xml not loaded)");
       else
         std::printf("%-22s %10.1f %-20s %10.1f %7.2f  %s\n", p.ours, a, p.mujoco, b, a / b, p.stages);
     }
@@ -434,6 +414,36 @@ class RatioReporter : public benchmark::ConsoleReporter {
   }
   std::map<std::string, double> median_, single_;
 };
+#ifdef SPWBC_BENCH_MUJOCO
+/// The MuJoCo cases compute what the spwbc ones do on the same states: over the 64 states, the
+/// worst |τ − Pᵀ τ_mj| of RNEA (τ_mj = mj_rne with qacc) and |H − Pᵀ H_mj P| of CRBA (mj_fullM),
+/// relative to the largest entry. Printed before the run; the MuJoCo tests bound the same to 1e-12.
+void printAgreement() {
+  auto& s = S();
+  if (!s.have_mj) return;
+  double e_tau = 0, e_h = 0;
+  std::array<double, NV * NV> hm{};
+  std::array<double, NV> tm{};
+  for (int k = 0; k < kStates; ++k) {
+    const auto kk = std::size_t(k);
+    s.mj.set(kk);
+    mj_kinematics(s.mj.m, s.mj.d);
+    mj_comPos(s.mj.m, s.mj.d);
+    mj_comVel(s.mj.m, s.mj.d);
+    mj_rne(s.mj.m, s.mj.d, 1, tm.data());
+    mj_crb(s.mj.m, s.mj.d);
+    mj_fullM(s.mj.m, hm.data(), s.mj.d->qM);
+    const Mat<NV, NV> P = s.mj.map.velocityMap(s.q[kk]);
+    const Vec<NV> tau = P.transpose() * Eigen::Map<const Vec<NV>>(tm.data());
+    const Mat<NV, NV> H = P.transpose() * Eigen::Map<const Eigen::Matrix<double, NV, NV, Eigen::RowMajor>>(hm.data()) * P;
+    const Vec<NV>& ours = rnea(s.model, s.data, s.q[kk], s.v[kk], s.a[kk]);
+    e_tau = std::max(e_tau, (ours - tau).cwiseAbs().maxCoeff() / tau.cwiseAbs().maxCoeff());
+    crba(s.model, s.data, s.q[kk]);
+    e_h = std::max(e_h, (s.data.M - H).cwiseAbs().maxCoeff() / H.cwiseAbs().maxCoeff());
+  }
+  std::printf("spwbc vs MuJoCo on the %d states (relative, worst): RNEA tau %.1e, CRBA H %.1e\n", kStates, e_tau, e_h);
+}
+#endif
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -452,6 +462,9 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   S();  // build the states (and load MuJoCo) before any case runs, outside every case's profile
+#ifdef SPWBC_BENCH_MUJOCO
+  printAgreement();
+#endif
   RatioReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();

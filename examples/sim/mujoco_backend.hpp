@@ -1,11 +1,16 @@
 #pragma once
 /// @file mujoco_backend.hpp
-/// MuJoCo 2.2.2 as the robot: a spwbc::hardware::RobotInterface on a robot's generated MJCF
-/// (tools/mjcf_writer.hpp: bodies and joints named after the spwbc Model, motors on the actuated
-/// joints only, the loops closed by stiff <connect> equalities, a "stand" keyframe).
+/// MuJoCo 2.2.2 as the robot: a spwbc::hardware::RobotInterface on an MJCF that is either written
+/// from the spwbc Model (tools/mjcf_writer.hpp: bodies and joints named after the Model, the loops
+/// closed by stiff <connect> equalities, a "stand" keyframe) or the one a header was generated
+/// from (spwbc_codegen; the description then names its `MujocoIndex`). Each actuated joint needs
+/// exactly one torque motor (`<motor>`) on it, of any name, order, gain and gear, whose ctrlrange /
+/// forcerange do not cut below the joint's effort limit; a "stand" keyframe is used if present
+/// (else MuJoCo's qpos0).
 ///
-///   MujocoBackendT<Robot>   Robot: a description with `using Tree`, `using Loops` and
-///                           `static Model<Tree> model()` (MujocoBiped, MujocoHumanoid below).
+///   MujocoBackendT<Robot>   Robot: a description with `using Tree`, `using Loops`,
+///                           `static Model<Tree> model()` and optionally `using MujocoIndex`
+///                           (MujocoBiped, MujocoHumanoid below).
 ///   MujocoBackend           = MujocoBackendT<MujocoBiped> (models/biped.xml, SPWBC_BIPED_MJCF)
 ///   MujocoHumanoidBackend   = MujocoBackendT<MujocoHumanoid> (models/humanoid.xml, SPWBC_HUMANOID_MJCF)
 ///
@@ -19,11 +24,11 @@
 ///
 /// The drive law (spwbc/hardware/drive.hpp) runs at every substep, as a real drive's current loop
 /// runs faster than the controller: τ = clamp(τ_ff + kp (q_des − q) + kd (v_des − v), ±effort)
-/// from the joint's own qpos / qvel, written to d->ctrl (gear 1, ctrlrange = ±effort, so
-/// qfrc_actuator = τ on the joint's DoF).
+/// from the joint's own qpos / qvel, written to the joint's motor as d->ctrl = τ / (gain · gear), so
+/// qfrc_actuator = τ on the joint's DoF.
 ///
 /// read() (all in spwbc conventions, docs/conventions.md):
-///   q_act, v_act   qpos / qvel of the actuated joints (looked up by name), Tree::actuated_v order;
+///   q_act, v_act   qpos / qvel of the actuated joints (sim::MujocoStateMap), Tree::actuated_v order;
 ///   imu            the pelvis frame (origin and axes): orientation, body-frame angular velocity,
 ///                  body-frame specific force (mj_objectAcceleration of the pelvis frame after
 ///                  mj_rnePostConstraint, which includes −g: +9.81 along world z at rest), evaluated
@@ -106,27 +111,28 @@ class MujocoBackendT {
       return;
     }
     d_ = mj_makeData(m_);
-    if (m_->nu != kNumActuated) {
-      error_ = "the MJCF's actuators are not the robot's actuated joints (nu)";
+    if constexpr (requires { typename Robot::MujocoIndex; }) {  // a header generated from this MJCF
+      if (!map_.template initFromIndex<typename Robot::MujocoIndex>(m_, &error_)) return;
+    } else if (!map_.init(m_, model_, &error_)) {
       return;
     }
-    if (!map_.init(m_, model_, &error_)) return;
+    effort_ = hardware::actuatedLimits(model_).effort;
     for (int i = 0; i < kNumActuated; ++i) {
       const auto k = std::size_t(i);
       const int b = hardware::actuated_body<Tree>[k];
       act_qadr_[k] = map_.qposAdr(b);
       act_dadr_[k] = map_.dofAdr(b);
-      actuator_[k] = mj_name2id(m_, mjOBJ_ACTUATOR, model_.names[std::size_t(b)]);
-      if (actuator_[k] < 0) {
-        error_ = std::string("no MuJoCo actuator named ") + model_.names[std::size_t(b)];
-        return;
-      }
+      if (!findMotor(i, map_.joint(b))) return;
     }
-    effort_ = hardware::actuatedLimits(model_).effort;
+    if (m_->nu != kNumActuated) {
+      error_ = "the MJCF has " + std::to_string(m_->nu) + " actuators, the robot actuates " +
+               std::to_string(kNumActuated) + " joints (an actuator on a passive joint?)";
+      return;
+    }
     key_stand_ = mj_name2id(m_, mjOBJ_KEY, "stand");
     substeps_ = int(std::lround(control_dt_ / m_->opt.timestep));
-    if (key_stand_ < 0 || substeps_ < 1 || std::abs(substeps_ * m_->opt.timestep - control_dt_) > 1e-12) {
-      error_ = "no \"stand\" keyframe, or control_dt is not a multiple of the MJCF timestep";
+    if (substeps_ < 1 || std::abs(substeps_ * m_->opt.timestep - control_dt_) > 1e-12) {
+      error_ = "control_dt is not a multiple of the MJCF timestep";
       return;
     }
     ok_ = true;
@@ -142,9 +148,11 @@ class MujocoBackendT {
   bool ok() const { return ok_; }
   const std::string& error() const { return error_; }
 
-  /// Back to the "stand" keyframe at t = 0: zero command (no torque), no pushes, no fault.
+  /// Back to the "stand" keyframe (MuJoCo's qpos0 if the MJCF has none) at t = 0: zero command
+  /// (no torque), no pushes, no fault.
   void reset() {
-    mj_resetDataKeyframe(m_, d_, key_stand_);
+    if (key_stand_ >= 0) mj_resetDataKeyframe(m_, d_, key_stand_);
+    else mj_resetData(m_, d_);
     finishReset();
   }
   /// Resets to an arbitrary state in spwbc conventions (q: NQ, v: NV) at t = 0.
@@ -181,7 +189,7 @@ class MujocoBackendT {
       const auto k = std::size_t(i);
       tau_[i] = hardware::driveTorque(cmd_.q_des[i], cmd_.v_des[i], cmd_.tau_ff[i], cmd_.kp[i], cmd_.kd[i],
                                       d_->qpos[act_qadr_[k]], d_->qvel[act_dadr_[k]], effort_[i]);
-      d_->ctrl[actuator_[k]] = tau_[i];
+      d_->ctrl[actuator_[k]] = tau_[i] * ctrl_per_torque_[k];
     }
     applyPushes();
     mj_step2(m_, d_);
@@ -329,7 +337,55 @@ class MujocoBackendT {
   Scalar control_dt_;
   int substeps_ = 0;
   int key_stand_ = -1;
+  /// The actuator of actuated joint i (MuJoCo joint `joint`): the one actuator whose transmission
+  /// is that joint, whatever its name or order, and a torque motor (`<motor>`: no activation
+  /// dynamics, fixed gain, no bias), so that ctrl = τ / (gain · gear) gives qfrc_actuator = τ;
+  /// its ctrlrange / forcerange must not cut τ below the joint's effort limit.
+  bool findMotor(int i, int joint) {
+    const auto k = std::size_t(i);
+    const char* jname = mj_id2name(m_, mjOBJ_JOINT, joint);
+    const std::string jn = jname ? jname : std::to_string(joint);
+    int found = -1;
+    for (int a = 0; a < m_->nu; ++a) {
+      if (m_->actuator_trntype[a] != mjTRN_JOINT || m_->actuator_trnid[2 * a] != joint) continue;
+      if (found >= 0) {
+        error_ = "two MuJoCo actuators drive joint " + jn;
+        return false;
+      }
+      found = a;
+    }
+    if (found < 0) {
+      error_ = "no MuJoCo actuator drives the actuated joint " + jn;
+      return false;
+    }
+    const int a = found;
+    const char* aname = mj_id2name(m_, mjOBJ_ACTUATOR, a);
+    const std::string an = std::string("actuator ") + (aname ? aname : std::to_string(a)) + " on joint " + jn;
+    if (m_->actuator_dyntype[a] != mjDYN_NONE || m_->actuator_gaintype[a] != mjGAIN_FIXED ||
+        m_->actuator_biastype[a] != mjBIAS_NONE) {
+      error_ = an + " is not a torque motor (<motor>: no dynamics, fixed gain, no bias)";
+      return false;
+    }
+    const Scalar gain = m_->actuator_gainprm[a * mjNGAIN], gear = m_->actuator_gear[6 * a];
+    if (!(std::abs(gain * gear) > 0)) {
+      error_ = an + " has a zero gain or gear";
+      return false;
+    }
+    const Scalar e = effort_[i], tol = 1e-9 * (1 + e);
+    const Scalar* cr = m_->actuator_ctrlrange + 2 * a;
+    const Scalar* fr = m_->actuator_forcerange + 2 * a;
+    const Scalar ctrl_torque = std::min(std::abs(cr[0]), std::abs(cr[1])) * std::abs(gain * gear);
+    const Scalar force_torque = std::min(std::abs(fr[0]), std::abs(fr[1])) * std::abs(gear);
+    if ((m_->actuator_ctrllimited[a] && ctrl_torque < e - tol) || (m_->actuator_forcelimited[a] && force_torque < e - tol)) {
+      error_ = an + ": its ctrlrange / forcerange limit the torque below the joint's effort limit";
+      return false;
+    }
+    actuator_[k] = a;
+    ctrl_per_torque_[k] = 1 / (gain * gear);
+    return true;
+  }
   std::array<int, kNumActuated> act_qadr_{}, act_dadr_{}, actuator_{};
+  std::array<Scalar, kNumActuated> ctrl_per_torque_{};  // 1 / (gain · gear) of each motor
   Vec<kNumActuated> effort_ = Vec<kNumActuated>::Zero();
   Vec<kNumActuated> tau_ = Vec<kNumActuated>::Zero();
   Command cmd_{};

@@ -16,6 +16,7 @@
 
 #include "ankle.hpp"
 #include "ankle_tilted.hpp"
+#include "mujoco_backend.hpp"
 #include "mujoco_state.hpp"
 #include "ball_weld.hpp"
 #include "fourbar.hpp"
@@ -518,6 +519,49 @@ TEST(CodegenMujoco, GeneratedIndexEqualsTheNameLookup) {
   EXPECT_FALSE(by_index.initFromIndex<gen_biped::MujocoIndex>(other, &e2));
   mj_deleteModel(other);
   mj_deleteModel(m);
+}
+
+// A generated robot runs in the MuJoCo backend: its description names the generated MujocoIndex
+// (the state map comes from it, the motors are found by the joints they drive), and on
+// models/biped.xml it moves exactly as the hand-written biped under the same commands and push.
+struct GeneratedBiped {
+  using Tree = gen_biped::Tree;
+  using Loops = gen_biped::Loops;
+  using MujocoIndex = gen_biped::MujocoIndex;
+  static Model<Tree> model() { return gen_biped::makeModel(); }
+};
+TEST(CodegenMujoco, GeneratedRobotRunsInTheMujocoBackend) {
+  const std::string path = std::string(SPWBC_SOURCE_DIR) + "/models/biped.xml";
+  sim::MujocoBackendT<GeneratedBiped> gen(path);
+  ASSERT_TRUE(gen.ok()) << gen.error();
+  sim::MujocoBackend ref(path);
+  ASSERT_TRUE(ref.ok()) << ref.error();
+  constexpr int NA = gen_biped::Tree::NV_ACTUATED;
+  static_assert(NA == robots::BipedTree::NV_ACTUATED);
+  hardware::JointCommandT<NA> c;
+  for (int i = 0; i < NA; ++i) {
+    c.q_des[i] = 0.02 * (i % 3);
+    c.kp[i] = 400;
+    c.kd[i] = 8;
+    c.tau_ff[i] = 1.0 - 0.2 * i;
+  }
+  gen.write(c);
+  ref.write(c);
+  gen.applyImpulse(0, Vector3(5, 3, -2), 0.02);
+  ref.applyImpulse(0, Vector3(5, 3, -2), 0.02);
+  WorstError w("generated vs hand-written robot in the backend: q, v");
+  for (int k = 0; k < 200; ++k) {
+    gen.step();
+    ref.step();
+    Vec<39> q1, q2;
+    Vec<34> v1, v2;
+    gen.trueState(q1, v1);
+    ref.trueState(q2, v2);
+    w.add(std::max((q1 - q2).cwiseAbs().maxCoeff(), (v1 - v2).cwiseAbs().maxCoeff()));
+    const auto r1 = gen.read(), r2 = ref.read();
+    ASSERT_EQ(r1.q_act, r2.q_act) << k;
+  }
+  EXPECT_LE(w.value(), 1e-12);  // measured 0: the same MuJoCo model, the same torques
 }
 
 TEST(CodegenMujoco, BallJointAndHingeChainClosedByWeld) {

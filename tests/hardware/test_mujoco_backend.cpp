@@ -8,6 +8,7 @@
 //   - safe mode engages in the loop on stale (frozen) and NaN readings, and the drives then apply
 //     exactly the damping torque;
 //   - pushes deliver the requested impulse;
+//   - motors are found by the joint they drive (any name, order, gear), refused ones named;
 //   - the same template on the humanoid (models/humanoid.xml): loads its stand keyframe, and a
 //     joint-PD hold through hardware::updateState on its loop set stays up with the loops closed.
 #include <gtest/gtest.h>
@@ -21,6 +22,9 @@
 #include <memory>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <regex>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -516,6 +520,91 @@ TEST(HumanoidBackend, LoadsTheStandKeyframeAndHoldsItThroughTheStateUpdate) {
   // knee error 3.5e-4 rad at kp 800).
   EXPECT_LT(w_viol.value(), 1e-4);
   EXPECT_LT(w_knee.value(), 3e-3);
+}
+
+/// models/biped.xml with its motors renamed ("drive_<k>"), listed in reverse order, with gear 2 and
+/// the ctrlrange halved (the same torques), and optionally one motor replaced by `replacement`.
+std::string rewrittenBipedXml(const std::string& replacement_of_first = "") {
+  std::ifstream in(modelPath());
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string xml = ss.str();
+  const std::regex motor(R"re(<motor name="([a-z_]+)" joint="([a-z_]+)" ctrlrange="-([0-9.]+) ([0-9.]+)"/>)re");
+  std::vector<std::string> motors;
+  for (auto it = std::sregex_iterator(xml.begin(), xml.end(), motor); it != std::sregex_iterator(); ++it) {
+    const double range = std::stod((*it)[3].str());
+    motors.push_back("<motor name=\"drive_" + std::to_string(motors.size()) + "\" joint=\"" + (*it)[2].str() +
+                     "\" gear=\"2\" ctrlrange=\"" + std::to_string(-range / 2) + " " + std::to_string(range / 2) + "\"/>");
+  }
+  if (!replacement_of_first.empty()) motors.front() = replacement_of_first;
+  const auto first = xml.find("<motor name="), last = xml.rfind("<motor name=");
+  const auto end = xml.find("/>", last) + 2;
+  std::string block;
+  for (auto it = motors.rbegin(); it != motors.rend(); ++it) block += *it + "\n    ";
+  xml.replace(first, end - first, block);
+  return xml;
+}
+std::string writeTemp(const std::string& name, const std::string& xml) {
+  const std::string path = std::string(SPWBC_SOURCE_DIR) + "/models/" + name;  // beside biped.xml: same includes
+  std::ofstream(path) << xml;
+  return path;
+}
+
+// The backend finds each actuated joint's motor by its transmission, not by its name: the biped with
+// its motors renamed, reversed and geared 2:1 (ctrlrange halved) moves exactly as the original
+// under the same commands and pushes (measured: bitwise equal, 0 of 300 steps differ).
+TEST(BackendActuators, FoundByTheirJointWhateverTheirNameOrderAndGear) {
+  const std::string path = writeTemp("biped_renamed_motors.test.xml", rewrittenBipedXml());
+  MujocoBackend renamed(path);
+  std::remove(path.c_str());
+  ASSERT_TRUE(renamed.ok()) << renamed.error();
+  MujocoBackend original(modelPath());
+  ASSERT_TRUE(original.ok()) << original.error();
+  const mjModel* mr = renamed.mjModelPtr();
+  EXPECT_STREQ(mj_id2name(mr, mjOBJ_ACTUATOR, renamed.actuatorId(0)), "drive_0");
+  EXPECT_EQ(renamed.actuatorId(0), mr->nu - 1);  // listed last
+  EXPECT_EQ(mr->actuator_gear[6 * renamed.actuatorId(0)], 2.0);
+  JointCommand c = standCommand();
+  for (int i = 0; i < NA; ++i) c.tau_ff[i] = 2.0 - 0.3 * i;
+  WorstError w("renamed vs original: qpos, qvel");
+  for (auto* robot : {&renamed, &original}) {
+    robot->write(c);
+    robot->applyImpulse(0, Vector3(6, -4, 2), 0.02);
+  }
+  for (int k = 0; k < 300; ++k) {
+    renamed.step();
+    original.step();
+    Vec<NQ> q1, q2;
+    Vec<NV> v1, v2;
+    renamed.trueState(q1, v1);
+    original.trueState(q2, v2);
+    w.add(std::max((q1 - q2).cwiseAbs().maxCoeff(), (v1 - v2).cwiseAbs().maxCoeff()));
+    for (int i = 0; i < NA; ++i) ASSERT_EQ(renamed.lastTorque()[i], original.lastTorque()[i]) << i;
+  }
+  EXPECT_LE(w.value(), 1e-12);
+}
+
+TEST(BackendActuators, ARefusedActuatorIsNamedInTheError) {
+  struct Case {
+    std::string first_motor, expected;
+  };
+  const std::vector<Case> cases = {
+      {R"(<position name="servo" joint="l_hip_yaw" kp="100" ctrlrange="-1 1"/>)",
+       "actuator servo on joint l_hip_yaw is not a torque motor"},
+      {R"(<motor name="weak" joint="l_hip_yaw" ctrlrange="-10 10"/>)",
+       "actuator weak on joint l_hip_yaw: its ctrlrange / forcerange limit the torque below the joint's effort limit"},
+      {R"(<motor name="elsewhere" joint="l_ankle_pitch" ctrlrange="-150 150"/>)",
+       "no MuJoCo actuator drives the actuated joint l_hip_yaw"},
+      {R"(<motor name="a" joint="l_hip_yaw" ctrlrange="-150 150"/><motor name="b" joint="l_hip_roll" ctrlrange="-150 150"/>)",
+       "two MuJoCo actuators drive joint l_hip_roll"},
+  };
+  for (const Case& k : cases) {
+    const std::string path = writeTemp("biped_bad_motor.test.xml", rewrittenBipedXml(k.first_motor));
+    MujocoBackend robot(path);
+    std::remove(path.c_str());
+    EXPECT_FALSE(robot.ok()) << k.expected;
+    EXPECT_NE(robot.error().find(k.expected), std::string::npos) << robot.error();
+  }
 }
 
 }  // namespace

@@ -51,6 +51,12 @@ if(SPWBC_BUILD_TESTS)
     add_test(NAME biped_sim_soak_${_ctrl} COMMAND biped_sim --duration 900 --controller ${_ctrl} CONFIGURATIONS soak)
     set_tests_properties(biped_sim_soak_${_ctrl} PROPERTIES LABELS "mujoco;soak" TIMEOUT 3600)
   endforeach()
+  # The humanoid through its first two Fig. 9 drops (20 s of the schedule, ≈ 17 s of CPU) on the
+  # estimator: exit code 0 = stayed up and the estimate within its bounds. The quick runs stop
+  # before the drops; with the arm posture a level below the body task the humanoid fell at the
+  # first one (16.39 s).
+  add_test(NAME humanoid_sim_drops_rd COMMAND biped_sim --robot humanoid --duration 20 --check-estimate --controller rd)
+  set_tests_properties(humanoid_sim_drops_rd PROPERTIES LABELS mujoco TIMEOUT 300)
   # one closed-loop run per formulation, both robots, standing and walking: also run under ASan +
   # UBSan by `SPWBC_SANITIZE_SIM=1 scripts/test_sanitizers.sh` (label `sanitizers_sim`)
   set_tests_properties(biped_walk_quick_rd humanoid_sim_quick_fd biped_sim_quick_dmc PROPERTIES LABELS "mujoco;sanitizers_sim")

@@ -7,7 +7,9 @@ of RD-WBC's tracking error over FD-WBC's (the RMSE ratio) and the population sta
 
 Behaviours and their references (the log's columns): forward velocity v_x against the planner's
 ramped command v_cmd, lateral position p_y and height p_z of the pelvis against its reference, body
-pitch against 0. Standard library only.
+pitch against 0, and the left ankle-pitch joint q_pitch, q̇_pitch (true state) against the reference
+the tick before set for it (SPIK's joint target on the swing leg, else the WBC's predicted motion;
+columns l_ankle_q, l_ankle_v, l_ankle_q_ref, l_ankle_v_ref). Standard library only.
 """
 import csv
 import math
@@ -43,7 +45,9 @@ def main():
     for name, actual, ref, unit, scale in [("v_x [m/s]", "vx", "v_cmd", "", 1.0),
                                              ("p_y [mm]", "py", "py_ref", "", 1e3),
                                              ("p_z [mm]", "pz", "pz_ref", "", 1e3),
-                                             ("pitch [deg]", "pitch", None, "", 180 / math.pi)]:
+                                             ("pitch [deg]", "pitch", None, "", 180 / math.pi),
+                                             ("ankle q_pitch [deg]", "l_ankle_q", "l_ankle_q_ref", "", 180 / math.pi),
+                                             ("ankle q̇_pitch [deg/s]", "l_ankle_v", "l_ankle_v_ref", "", 180 / math.pi)]:
         er, sr = stats(rd, actual, ref)
         ef, sf = stats(fd, actual, ref)
         print(f"| {name} | {er * scale:.3f} / {ef * scale:.3f} | {er / ef:.3f} | {sr * scale:.3f} | {sf * scale:.3f} |")

@@ -237,6 +237,7 @@ struct LogRow {
   int mode;                // contact mode of the tick (wbc::ContactPhase: DS 0, LS 1, RS 2, NS 3)
   float v_cmd;             // --walk: the planner's ramped forward speed command [m/s]
   float sole[2][3], sole_ref[2][3];  // sole centres (controller's state) and their references, world [m]
+  float ankle[2][4];       // per ankle pitch joint: q, q̇ (true state) and their references [rad, rad/s]
 };
 
 struct EventResult {
@@ -463,6 +464,12 @@ int run(const Options& opt) {
   static LoopData<Loops> spik_ld;
   bool spik_started[2] = {false, false};
   Vec<NA> spik_prev[2] = {Vec<NA>::Zero(), Vec<NA>::Zero()};
+  // Table IV's ankle rows: each ankle-pitch joint (the serial joint above the foot) against its
+  // reference for the next tick: SPIK's joint target on a swing leg under --swing-pd (its rate by
+  // differencing), else the WBC's own predicted motion q + v dt + ½ v̇* dt², v + v̇* dt.
+  static constexpr int ankle_pitch_body[2] = {Tree::parents[std::size_t(R::foot_body[0])],
+                                              Tree::parents[std::size_t(R::foot_body[1])]};
+  Scalar ankle_ref[2][2] = {{0, 0}, {0, 0}}, ankle_spik_prev[2] = {0, 0};
 
   // References: the pelvis at the start pose, upright; feet where they start; half the weight per foot.
   // The pelvis pose is held in the support frame of the two soles (wbc/support_frame.hpp): it
@@ -678,6 +685,12 @@ int run(const Options& opt) {
         cmd.kp[i] = kp[i];
         cmd.kd[i] = kd[i];
       }
+      for (int sd = 0; sd < 2; ++sd) {
+        const int iq = Tree::idx_q[std::size_t(ankle_pitch_body[sd])], iv = Tree::idx_v[std::size_t(ankle_pitch_body[sd])];
+        const Scalar a = out.fallback ? 0 : out.vdot[iv];
+        ankle_ref[sd][0] = q[iq] + v[iv] * dt + 0.5 * a * dt * dt;
+        ankle_ref[sd][1] = v[iv] + a * dt;
+      }
       // --swing-pd KP,KD (Fig. 5's SPIK): the swing leg's drives track joint references of the swing
       // trajectory: leg IK of the sole reference (Gauss-Newton on the leg's serial DoFs), then the
       // loops' inverse solver (eq. 8) for the motors; v_des by differencing the targets.
@@ -696,6 +709,12 @@ int run(const Options& opt) {
                                         model, spik_data, loops, spik_ld, q, params.frame_placement[std::size_t(f)],
                                         ref.frame[std::size_t(f)], qi).ok;
           if (!ok) continue;
+          {
+            const Scalar qa = qi[Tree::idx_q[std::size_t(ankle_pitch_body[sd])]];
+            ankle_ref[sd][0] = qa;
+            if (spik_started[sd]) ankle_ref[sd][1] = (qa - ankle_spik_prev[sd]) / dt;
+            ankle_spik_prev[sd] = qa;
+          }
           static constexpr int leg_root[2] = {Tree::bodyOfV(locomotion::legDofs<Tree, R::foot_body[0]>()[0]),
                                               Tree::bodyOfV(locomotion::legDofs<Tree, R::foot_body[1]>()[0])};
           for (int i = 0; i < NA; ++i) {
@@ -803,6 +822,17 @@ int run(const Options& opt) {
     row.event = next_event > 0 && k == event_tick[next_event - 1] ? int(next_event) : 0;
     row.mode = ref.mode;
     row.v_cmd = opt.walk ? float(planner.filteredVelocity().x()) : 0.0f;
+    {
+      Vec<NQ> qt;
+      Vec<NV> vt;
+      robot.trueState(qt, vt);
+      for (int sd = 0; sd < 2; ++sd) {
+        row.ankle[sd][0] = float(qt[Tree::idx_q[std::size_t(ankle_pitch_body[sd])]]);
+        row.ankle[sd][1] = float(vt[Tree::idx_v[std::size_t(ankle_pitch_body[sd])]]);
+        row.ankle[sd][2] = float(ankle_ref[sd][0]);
+        row.ankle[sd][3] = float(ankle_ref[sd][1]);
+      }
+    }
     for (int sd = 0; sd < 2; ++sd)
       for (int i = 0; i < 3; ++i) {
         row.sole[sd][i] = float(lm.sole[sd][i]);
@@ -949,7 +979,8 @@ int run(const Options& opt) {
           std::fprintf(f, ",%s_%s", pre, model.names[std::size_t(hardware::actuated_body<Tree>[std::size_t(i)])]);
       for (int k = 0; k < Map::NS; ++k)
         std::fprintf(f, ",tau_serial_%s", model.names[std::size_t(Tree::bodyOfV(Map::serial_v[std::size_t(k)]))]);
-      std::fprintf(f, ",tick_us,vmax_act,l_foot_x,l_foot_y,l_foot_z,r_foot_x,r_foot_y,r_foot_z,l_fx,l_fy,l_fz,r_fx,r_fy,r_fz,min_lambda_c,status,qp_status,fallback,motor_limit_exceeded,qp_iterations,safe_mode,event,mode,v_cmd,l_sole_x,l_sole_y,l_sole_z,r_sole_x,r_sole_y,r_sole_z,l_sole_ref_x,l_sole_ref_y,l_sole_ref_z,r_sole_ref_x,r_sole_ref_y,r_sole_ref_z\n");
+      std::fprintf(f, ",tick_us,vmax_act,l_foot_x,l_foot_y,l_foot_z,r_foot_x,r_foot_y,r_foot_z,l_fx,l_fy,l_fz,r_fx,r_fy,r_fz,min_lambda_c,status,qp_status,fallback,motor_limit_exceeded,qp_iterations,safe_mode,event,mode,v_cmd,l_sole_x,l_sole_y,l_sole_z,r_sole_x,r_sole_y,r_sole_z,l_sole_ref_x,l_sole_ref_y,l_sole_ref_z,r_sole_ref_x,r_sole_ref_y,r_sole_ref_z,"
+                      "l_ankle_q,l_ankle_v,l_ankle_q_ref,l_ankle_v_ref,r_ankle_q,r_ankle_v,r_ankle_q_ref,r_ankle_v_ref\n");
       for (const LogRow& w : log) {
         std::fprintf(f, "%.4f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g", w.t, w.p[0], w.p[1], w.p[2],
                      w.p_ref[0], w.p_ref[1], w.p_ref[2], w.roll, w.pitch, w.yaw, w.vel[0], w.vel[1], w.vel[2]);
@@ -967,6 +998,8 @@ int run(const Options& opt) {
         for (const auto* a : {&w.sole, &w.sole_ref})
           for (int sd = 0; sd < 2; ++sd)
             for (int i = 0; i < 3; ++i) std::fprintf(f, ",%.6g", (*a)[sd][i]);
+        for (int sd = 0; sd < 2; ++sd)
+          for (int i = 0; i < 4; ++i) std::fprintf(f, ",%.7g", w.ankle[sd][i]);
         std::fprintf(f, "\n");
       }
       std::fclose(f);

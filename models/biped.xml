@@ -7,9 +7,13 @@
     <geom contype="0" conaffinity="0"/>
     <motor ctrllimited="true" gear="1"/>
   </default>
+  <asset>
+    <texture name="floor_grid" type="2d" builtin="checker" rgb1="0.82 0.82 0.82" rgb2="0.62 0.62 0.62" width="256" height="256"/>
+    <material name="floor_grid" texture="floor_grid" texrepeat="1 1" texuniform="true"/>
+  </asset>
   <worldbody>
     <light name="sun" pos="0 0 4" dir="0 0 -1" directional="true"/>
-    <geom name="floor" type="plane" size="5 5 0.1" contype="1" conaffinity="0" condim="3" friction="0.6 0.005 0.0001" rgba="0.8 0.8 0.8 1"/>
+    <geom name="floor" type="plane" size="0 0 0.1" contype="1" conaffinity="0" condim="3" friction="0.6 0.005 0.0001" material="floor_grid"/>
     <body name="pelvis" pos="0 0 1.02">
       <inertial pos="0 0 0.25" mass="35.8" fullinertia="1.56 1.35 0.75 0 0 0"/>
       <freejoint name="pelvis"/>

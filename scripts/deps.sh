@@ -2,7 +2,7 @@
 # Installs whatever spwbc needs that is missing on a Debian 12 machine (run as root).
 set -euo pipefail
 PKGS=(g++ clang cmake ninja-build libeigen3-dev libgtest-dev libgmock-dev googletest libbenchmark-dev
-      libmujoco-dev python3 python3-matplotlib)
+      libmujoco-dev python3 python3-matplotlib libegl-dev libegl-mesa0 libgl1-mesa-dri)  # EGL: biped_sim --render
 missing=()
 for p in "${PKGS[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then missing+=("$p"); fi

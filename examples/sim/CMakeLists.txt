@@ -17,8 +17,20 @@ target_compile_definitions(spwbc_sim INTERFACE SPWBC_BIPED_MJCF="${PROJECT_SOURC
 # spwbc_reference_controllers (examples/reference_controllers), so an edit of the example does not
 # recompile them; so do their factories behind the run-time interface sim_controllers.hpp, so the
 # example never instantiates a controller class. --walk runs the locomotion planner.
+# --render: headless frames from MuJoCo's renderer on an EGL context (render.hpp), when EGL is found.
+find_package(OpenGL QUIET COMPONENTS EGL)
+add_library(spwbc_sim_render STATIC render.cpp)
+target_link_libraries(spwbc_sim_render PRIVATE mujoco::mujoco)
+target_compile_options(spwbc_sim_render PRIVATE ${SPWBC_WARNINGS})
+target_compile_features(spwbc_sim_render PRIVATE cxx_std_20)
+if(TARGET OpenGL::EGL)
+  target_link_libraries(spwbc_sim_render PRIVATE OpenGL::EGL)
+  target_compile_definitions(spwbc_sim_render PRIVATE SPWBC_SIM_RENDER)
+else()
+  message(STATUS "EGL not found: biped_sim --render is not available (apt install libegl-dev)")
+endif()
 add_executable(biped_sim biped_sim.cpp)
-target_link_libraries(biped_sim PRIVATE spwbc_sim)
+target_link_libraries(biped_sim PRIVATE spwbc_sim spwbc_sim_render)
 target_compile_options(biped_sim PRIVATE ${SPWBC_WARNINGS})
 
 # A few seconds of simulation (standing, one sway period, one sagittal push): exit code 0 = the
@@ -60,4 +72,10 @@ if(SPWBC_BUILD_TESTS)
   # one closed-loop run per formulation, both robots, standing and walking: also run under ASan +
   # UBSan by `SPWBC_SANITIZE_SIM=1 scripts/test_sanitizers.sh` (label `sanitizers_sim`)
   set_tests_properties(biped_walk_quick_rd humanoid_sim_quick_fd biped_sim_quick_dmc PROPERTIES LABELS "mujoco;sanitizers_sim")
+  # --render (headless, EGL): 0.4 s of standing at 10 frames/s; exit code 0 = every frame drawn and
+  # written. Only where EGL is found (rendering stays optional).
+  if(TARGET OpenGL::EGL)
+    add_test(NAME biped_sim_render COMMAND biped_sim --duration 0.4 --no-disturbances --render ${CMAKE_CURRENT_BINARY_DIR}/render_test --render-fps 10)
+    set_tests_properties(biped_sim_render PROPERTIES LABELS mujoco TIMEOUT 300)
+  endif()
 endif()

@@ -13,7 +13,10 @@
 ///
 ///   biped_sim [--robot biped|humanoid] [--controller rd|fd|dmc] [--duration S] [--out DIR]
 ///             [--no-disturbances] [--quick] [--drop-height M] [--walk] [--compute-delay F] ...
-///             (--help lists every option)
+///             [--render DIR [--render-fps F]]   (--help lists every option)
+///
+/// --render writes headless frames of the run (render.hpp: MuJoCo's renderer on EGL, a camera
+/// tracking the pelvis) to DIR; /usr/bin/python3 scripts/frames_to_gif.py DIR out.gif makes a GIF.
 ///
 /// Exit code: 0 the robot stayed up, 1 it fell, 2 set-up error, 3 (--walk) it did not keep the
 /// commanded speed.
@@ -26,6 +29,7 @@
 #include <sim_controllers.hpp>
 #include <sim_robots.hpp>
 #include <sim_sensors.hpp>
+#include <render.hpp>
 
 #include <spwbc/estimation/estimation.hpp>
 #include <spwbc/algorithms/bias_acceleration.hpp>
@@ -48,6 +52,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <numbers>
 #include <string>
 #include <sys/stat.h>
@@ -67,6 +72,8 @@ struct Options {
   std::string robot = "biped";
   std::string controller = "rd";
   std::string out_dir;  // empty: no CSV
+  std::string render_dir;   // --render DIR: headless frames (render.hpp), DIR/frame_NNNNN.ppm
+  Scalar render_fps = 25;   // --render-fps F: frames per simulated second
   std::string record;   // empty: no recording of the controller inputs
   Scalar duration = -1;  // < 0: the whole schedule
   bool disturbances = true;
@@ -266,6 +273,8 @@ bool parse(int argc, char** argv, Options& o) {
     else if (a == "--robot") o.robot = next("biped|humanoid");
     else if (a == "--duration") o.duration = std::atof(next("seconds"));
     else if (a == "--out") o.out_dir = next("a directory");
+    else if (a == "--render") o.render_dir = next("a directory");
+    else if (a == "--render-fps") o.render_fps = std::atof(next("frames per second"));
     else if (a == "--record") o.record = next("a file");
     else if (a == "--no-disturbances") o.disturbances = false;
     else if (a == "--quick") o.quick = true;
@@ -308,7 +317,8 @@ bool parse(int argc, char** argv, Options& o) {
                 "          [--walk] [--walk-speed V] [--yaw-rate W] [--lift-height H] [--walk-timing T,TST] [--walk-height DZ]\n"
                 "          [--swing-gains KP_LIN,KD_LIN,KP_ANG,KD_ANG] [--wrench-weight W] [--loop-force-weight W]\n"
                 "          [--contact-height H] [--compute-delay F] [--swing-pd KP,KD]\n"
-                "          [--drop-height M] [--body-gains KP_LIN,KD_LIN,KP_ANG,KD_ANG] [--floor-friction MU]");
+                "          [--drop-height M] [--body-gains KP_LIN,KD_LIN,KP_ANG,KD_ANG] [--floor-friction MU]\n"
+                "          [--render DIR] [--render-fps F]");
       std::exit(0);
     } else {
       std::fprintf(stderr, "unknown option %s (--help)\n", a.c_str());
@@ -351,6 +361,18 @@ int run(const Options& opt) {
   if (!robot.ok()) {
     std::fprintf(stderr, "%s\n", robot.error().c_str());
     return 2;
+  }
+  std::unique_ptr<sim::Renderer> renderer;  // --render
+  long frames = 0;
+  if (!opt.render_dir.empty()) {
+    ::mkdir(opt.render_dir.c_str(), 0755);
+    sim::RenderSettings rs;
+    rs.track_body = robot.mjBody(R::pelvis_body);
+    renderer = std::make_unique<sim::Renderer>(robot.mjModelPtr(), rs);
+    if (!renderer->ok()) {
+      std::fprintf(stderr, "--render: %s\n", renderer->error().c_str());
+      return 2;
+    }
   }
   // Floor / sole friction: the controllers' friction pyramids use μ = 0.6 (BipedGeometry::friction,
   // the MJCF's value). With the simulated μ equal to the controller's, forces on the pyramid's edge
@@ -779,6 +801,15 @@ int run(const Options& opt) {
       robot.step();
     }
 
+    if (renderer && (k + 1) * dt >= frames / opt.render_fps - 1e-9) {
+      char name[32];
+      std::snprintf(name, sizeof(name), "/frame_%05ld.ppm", frames);
+      if (!renderer->writeFrame(robot.mjDataPtr(), opt.render_dir + name)) {
+        std::fprintf(stderr, "--render: %s\n", renderer->error().c_str());
+        return 2;
+      }
+      ++frames;
+    }
     // Log the state after the step (true state: ground truth of the backend).
     const hardware::RobotReadingT<NA>& s = robot.read();
     const Matrix3 Rs = Quaternion(s.base_pose[6], s.base_pose[3], s.base_pose[4], s.base_pose[5]).toRotationMatrix();
@@ -1050,6 +1081,10 @@ int run(const Options& opt) {
     std::printf("logs: %s_{log,events,summary%s}.csv, %s/limits.csv\n", base.c_str(), est_log.empty() ? "" : ",estimate",
                 opt.out_dir.c_str());
   }
+  if (renderer)
+    std::printf("render                 %ld frames (%g per second, %dx%d) in %s; GIF: /usr/bin/python3 scripts/frames_to_gif.py %s out.gif\n",
+                frames, opt.render_fps, sim::RenderSettings{}.width, sim::RenderSettings{}.height, opt.render_dir.c_str(),
+                opt.render_dir.c_str());
   return fell ? 1 : (!speed_ok ? 3 : (!estimate_ok ? 4 : 0));
 }
 

@@ -415,9 +415,8 @@ int run(const Options& opt) {
   // --out: the estimate beside the truth per tick, in the columns of test_estimation_mujoco's CSV
   // (scripts/plot_estimation.py plots either).
   std::vector<std::array<float, 15>> est_log;
-  constexpr int kRollWindow = 10;  // ticks: the encoders' quantum (3.8e-4 rad) reads 0.04 rad/s over 10 ms
-  std::array<std::array<Matrix3, kRollWindow>, 2> foot_R_ring{};
-  long foot_R_n = 0;
+  estimation::SoleRotationGate<2> roll_gate;  // --roll-gate: a turning stance sole is not a fixed point
+  roll_gate.max_rate = opt.roll_gate;
 
   auto ctrl = sim::makeController<R>(opt.controller.c_str(), model, loops, params);
   if (!ctrl) {
@@ -567,20 +566,15 @@ int run(const Options& opt) {
         ok = ok && estimation::footKinematics(model, data, loops, ld, q, feet, soles, fkd, s_foot, J_foot) ==
                        estimation::EstimatorStatus::Ok;
         const auto& c = contacts.update({out.wrench[0][5], out.wrench[1][5]});  // last tick's normal forces
-        // A stance sole that turns (slaps flat at an impact, rolls onto an edge) moves its centre, the
-        // filter's contact point: it is out of the update while it turns faster than --roll-gate
-        // (world orientation from the estimate and the leg kinematics, over kRollWindow ticks), and
-        // re-anchored after.
+        // A stance sole that turns (slaps flat at an impact, rolls onto an edge) is out of the update
+        // while it turns faster than --roll-gate (estimation::SoleRotationGate: world orientation
+        // from the estimate and the leg kinematics, over 10 ticks), and re-anchored after.
         std::array<bool, 2> still{true, true};
         if (ok && opt.roll_gate > 0) {
-          const std::size_t slot = std::size_t(foot_R_n % kRollWindow);
-          for (std::size_t i = 0; i < 2; ++i) {
-            const Matrix3 Rwf = ekf.rotation() * data.oMi[0].R.transpose() * data.oMi[std::size_t(feet[i])].R;
-            if (foot_R_n >= kRollWindow)  // the slot holds the orientation kRollWindow ticks ago
-              still[i] = log3(foot_R_ring[i][slot].transpose() * Rwf).norm() <= opt.roll_gate * kRollWindow * dt;
-            foot_R_ring[i][slot] = Rwf;
-          }
-          ++foot_R_n;
+          std::array<Matrix3, 2> Rwf;
+          for (std::size_t i = 0; i < 2; ++i)
+            Rwf[i] = ekf.rotation() * data.oMi[0].R.transpose() * data.oMi[std::size_t(feet[i])].R;
+          still = roll_gate.update(Rwf, dt);
         }
         for (int i = 0; ok && i < 2; ++i)
           ekf.update(i, c[std::size_t(i)] && still[std::size_t(i)], s_foot[std::size_t(i)], J_foot[std::size_t(i)], enc_sigma);

@@ -463,5 +463,47 @@ TEST(EstimationContact, HysteresisAndDebounce) {
   EXPECT_FALSE(c.update({100.0, 0.0})[0]);  // debounce again
 }
 
+// The sole rotation gate against rotations built outside it (exp3 of known angles): a sole turning
+// at a constant rate is still below max_rate and not above it (±2 % of the threshold, far above
+// roundoff: the compared angles are 0.0588 and 0.0612 rad against 0.06); a single 0.01 rad slap
+// is seen for exactly W ticks (the window it stays in); the first W ticks are still whatever
+// happens; NaN orientations are not still; reset forgets.
+TEST(EstimationRollGate, MeanRateOverTheWindowAgainstTheThreshold) {
+  constexpr Scalar dt = 1e-3;
+  auto turning = [&](Scalar rate, int ticks, SoleRotationGate<2>& g) {
+    int not_still = 0, not_still_other = 0;
+    for (int k = 0; k < ticks; ++k) {
+      const auto& st = g.update({exp3(Vector3(rate * k * dt, 0, 0)), Matrix3::Identity()}, dt);
+      not_still += !st[0];
+      not_still_other += !st[1];
+      if (k < 10) EXPECT_TRUE(st[0]) << "no history yet at tick " << k;
+    }
+    EXPECT_EQ(not_still_other, 0);  // the other sole does not move
+    return not_still;
+  };
+  SoleRotationGate<2> slow, fast;  // W = 10, max_rate 0.6 rad/s: 0.06 rad over the window
+  EXPECT_EQ(turning(0.588, 200, slow), 0);
+  EXPECT_EQ(turning(0.612, 200, fast), 190);  // every tick once the ring is full
+
+  SoleRotationGate<2> g;
+  for (int k = 0; k < 30; ++k) EXPECT_TRUE(g.update({Matrix3::Identity(), Matrix3::Identity()}, dt)[0]);
+  const Matrix3 slapped = exp3(Vector3(0, 0.01, 0));  // 10 rad/s over one tick, 1 rad/s over the window
+  int seen = 0;
+  for (int k = 0; k < 30; ++k) seen += !g.update({slapped, Matrix3::Identity()}, dt)[0];
+  EXPECT_EQ(seen, 10);
+
+  const Matrix3 I = Matrix3::Identity();
+  Matrix3 bad = I;
+  bad(0, 0) = std::numeric_limits<Scalar>::quiet_NaN();
+  g.reset();
+  for (int k = 0; k < 10; ++k) g.update({I, I}, dt);
+  EXPECT_FALSE(g.update({bad, I}, dt)[0]);                     // a NaN angle is not "slow"
+  for (int k = 0; k < 9; ++k) EXPECT_TRUE(g.update({I, I}, dt)[0]) << k;  // compared with identities
+  EXPECT_FALSE(g.update({I, I}, dt)[0]);                       // compared with the NaN one
+  g.reset();
+  for (int k = 0; k < 10; ++k) EXPECT_TRUE(g.update({exp3(Vector3(0.5 * k, 0, 0)), Matrix3::Identity()}, dt)[0]);
+  EXPECT_FALSE(g.update({exp3(Vector3(5.0, 0, 0)), Matrix3::Identity()}, dt)[0]);
+}
+
 }  // namespace
 }  // namespace spwbc::estimation

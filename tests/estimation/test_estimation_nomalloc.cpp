@@ -53,6 +53,8 @@ TEST(EstimationNoMalloc, PredictUpdateAndFootKinematics) {
     bad = imu;
     bad.acc.x() = 1e200;
     ok += int(ekf.predict(bad, 1e-3));
+    static SoleRotationGate<2> gate;
+    for (int k = 0; k < 20; ++k) ok += gate.update({exp3(Vector3(0.01 * k, 0, 0)), Matrix3::Identity()}, 1e-3)[0];
     allocs = scope.allocations();
   }
   EXPECT_EQ(allocs, 0);

@@ -83,7 +83,9 @@ using namespace spwbc;
   ekf.predict(hardware::ImuReading{}, 1e-3);
   for (int i = 0; i < 2; ++i) ekf.update(i, true, s[std::size_t(i)], J[std::size_t(i)], Vec<12>::Constant(1e-4));
   ekf.writeBase(q, v);
-  return q.sum() + ekf.covariance().trace();
+  static estimation::SoleRotationGate<2> gate;
+  const bool still = gate.update({Matrix3::Identity(), Matrix3::Identity()}, 1e-3)[0];
+  return q.sum() + ekf.covariance().trace() + (still ? 1 : 0);
 }
 }  // namespace
 

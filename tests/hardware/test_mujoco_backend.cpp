@@ -545,7 +545,7 @@ std::string rewrittenBipedXml(const std::string& replacement_of_first = "") {
   return xml;
 }
 std::string writeTemp(const std::string& name, const std::string& xml) {
-  const std::string path = std::string(SPWBC_SOURCE_DIR) + "/models/" + name;  // beside biped.xml: same includes
+  const std::string path = std::string(SPWBC_BINARY_DIR) + "/" + name;  // the build tree, never the sources
   std::ofstream(path) << xml;
   return path;
 }

@@ -26,7 +26,7 @@ using robots::BipedTree;
 
 namespace {
 constexpr int kStates = 64;
-constexpr int NQ = BipedTree::NQ, NV = BipedTree::NV, NB = BipedTree::NB;
+constexpr int NQ = BipedTree::NQ, NV = BipedTree::NV;
 
 #ifdef SPWBC_BENCH_MUJOCO
 /// models/biped.xml loaded with equalities and contacts off (the plain tree dynamics spwbc
@@ -35,8 +35,7 @@ constexpr int NQ = BipedTree::NQ, NV = BipedTree::NV, NB = BipedTree::NB;
 struct Mujoco {
   mjModel* m = nullptr;
   mjData* d = nullptr;
-  sim::MujocoStateMap<BipedTree> map;
-  std::array<int, NB> body{};
+  sim::MujocoStateMap<BipedTree> map;  // map.body(i): MuJoCo body id of spwbc body i
   std::array<std::array<double, NQ>, kStates> qpos{};
   std::array<std::array<double, NV>, kStates> qvel{}, qacc{};
   std::array<double, 3 * NV> jacp{}, jacr{};
@@ -47,7 +46,6 @@ struct Mujoco {
     if (!m || !map.init(m, model)) return false;
     m->opt.disableflags |= mjDSBL_EQUALITY | mjDSBL_CONTACT;
     d = mj_makeData(m);
-    for (int i = 0; i < NB; ++i) body[std::size_t(i)] = map.body(i);
     return true;
   }
   void convert(int k, const Vec<NQ>& q, const Vec<NV>& v, const Vec<NV>& a) {
@@ -318,7 +316,7 @@ static void mj_jac_foot(benchmark::State& st) {
     mj_comPos(s.mj.m, s.mj.d);
   }
   loop(st, [](States& s, std::size_t) {
-    const int b = s.mj.body[std::size_t(robots::BipedBodies::foot[0])];
+    const int b = s.mj.map.body(robots::BipedBodies::foot[0]);
     mj_jac(s.mj.m, s.mj.d, s.mj.jacp.data(), s.mj.jacr.data(), s.mj.d->xpos + 3 * b, b);
     benchmark::DoNotOptimize(s.mj.jacp.data());
   });
@@ -356,11 +354,11 @@ static void mj_tick_fill(benchmark::State& st) {
     mj_rne(m, d, 0, d->qfrc_bias);
     const int frames[3] = {0, robots::BipedBodies::foot[0], robots::BipedBodies::foot[1]};
     for (int f = 0; f < 3; ++f) {
-      const int b = mj.body[std::size_t(frames[f])];
+      const int b = mj.map.body(frames[f]);
       mj_jac(m, d, mj.jacp.data(), mj.jacr.data(), d->xpos + 3 * b, b);
     }
     for (int p = 0; p < 8; ++p) {
-      const int b = mj.body[std::size_t(frames[1 + p / 4])];
+      const int b = mj.map.body(frames[1 + p / 4]);
       mj_jac(m, d, mj.jacp.data(), nullptr, d->xpos + 3 * b, b);
     }
     mju_zero(d->qacc, NV);  // bias accelerations: cacc at v̇ = 0

@@ -363,12 +363,12 @@ int run(const Options& opt) {
     return 2;
   }
   std::unique_ptr<sim::Renderer> renderer;  // --render
+  sim::RenderSettings render_settings;
+  render_settings.track_body = robot.mjBody(R::pelvis_body);
   long frames = 0;
   if (!opt.render_dir.empty()) {
     ::mkdir(opt.render_dir.c_str(), 0755);
-    sim::RenderSettings rs;
-    rs.track_body = robot.mjBody(R::pelvis_body);
-    renderer = std::make_unique<sim::Renderer>(robot.mjModelPtr(), rs);
+    renderer = std::make_unique<sim::Renderer>(robot.mjModelPtr(), render_settings);
     if (!renderer->ok()) {
       std::fprintf(stderr, "--render: %s\n", renderer->error().c_str());
       return 2;
@@ -1077,7 +1077,7 @@ int run(const Options& opt) {
   }
   if (renderer)
     std::printf("render                 %ld frames (%g per second, %dx%d) in %s; GIF: /usr/bin/python3 scripts/frames_to_gif.py %s out.gif\n",
-                frames, opt.render_fps, sim::RenderSettings{}.width, sim::RenderSettings{}.height, opt.render_dir.c_str(),
+                frames, opt.render_fps, render_settings.width, render_settings.height, opt.render_dir.c_str(),
                 opt.render_dir.c_str());
   return fell ? 1 : (!speed_ok ? 3 : (!estimate_ok ? 4 : 0));
 }

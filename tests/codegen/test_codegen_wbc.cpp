@@ -62,6 +62,8 @@ TEST(CodegenWbc, GeneratedBipedRunsInTheWbcAsTheReferenceBiped) {
   ASSERT_TRUE(robots::bipedCrouchedConfiguration(model, loops, q0));
   std::mt19937 rng(spwbc::test::kSeed + 31);
   std::normal_distribution<double> n(0, 1);
+  const auto ref_refs = wbc::holdReferences(model, data, params, q0);
+  const auto gen_refs = wbc::holdReferences(gen_model, gen_data, gen_params, q0);
   WorstError w("generated vs reference RD-WBC motor torques [N m]");
   for (int k = 0; k < 4; ++k) {
     Vec<39> q = q0;
@@ -70,8 +72,6 @@ TEST(CodegenWbc, GeneratedBipedRunsInTheWbcAsTheReferenceBiped) {
       for (int i = 0; i < 6; ++i) v[i] = 0.05 * n(rng);
       q[2] += 0.01 * n(rng);
     }
-    const auto ref_refs = wbc::holdReferences(model, data, params, q0);
-    const auto gen_refs = wbc::holdReferences(gen_model, gen_data, gen_params, q0);
     robots::WbcOutput out_ref;
     wbc::WbcOutput<GeneratedBiped> out_gen;
     ref.tick(q, v, ref_refs, out_ref);

@@ -6,11 +6,11 @@ if(NOT TARGET mujoco::mujoco)
   message(FATAL_ERROR "MuJoCo (libmujoco-dev) is required for the tests: bash scripts/deps.sh installs it")
 endif()
 set(SPWBC_CODEGEN_TARGET spwbc_codegen)  # tools/codegen, configured after tests/
-spwbc_add_gtest(test_codegen SOURCES test_codegen.cpp test_loop_roles.cpp test_codegen_wbc.cpp LABELS "unit;mujoco;nomalloc"
+spwbc_add_gtest(test_codegen SOURCES test_codegen.cpp test_loop_roles.cpp test_codegen_wbc.cpp test_codegen_fourbar_knee.cpp LABELS "unit;mujoco;nomalloc"
                 LIBS mujoco::mujoco spwbc_reference_controllers)
 # the one MuJoCo <-> spwbc state map (examples/sim/mujoco_state.hpp), shared with the backend
 target_include_directories(test_codegen PRIVATE ${PROJECT_SOURCE_DIR}/examples/sim)
-set(SPWBC_CODEGEN_MODELS fourbar fourbar_reversed knee_leg ankle ankle_tilted ball_weld)
+set(SPWBC_CODEGEN_MODELS fourbar fourbar_reversed knee_leg fourbar_knee ankle ankle_tilted ball_weld)
 spwbc_generate_model(TARGET test_codegen MJCF ${PROJECT_SOURCE_DIR}/models/biped.xml HEADER gen_biped.hpp NAMESPACE gen_biped)
 foreach(model ${SPWBC_CODEGEN_MODELS})
   spwbc_generate_model(TARGET test_codegen MJCF ${model}.xml)

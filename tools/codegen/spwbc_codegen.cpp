@@ -627,10 +627,21 @@ int main(int argc, char** argv) {
     const Vec3 C = M + B[std::size_t(coupler)].p;
     const Vec3 S = K + l.ps;
     const bool parallelogram = ((C - M) - (S - K)).norm() < 1e-9 && ((S - C) - (K - M)).norm() < 1e-9;
+    // Instantaneous transmission at qpos0 (rigid coupler: (v_C - v_S) . (C - S) = 0, both pivots
+    // turning about ax relative to the parent): crank rate / knee rate.
+    const Vec3 cs = C - S;
+    const double crankArm = ax.cross(C - M).dot(cs), kneeArm = ax.cross(S - K).dot(cs);
+    std::ostringstream ratio;
+    ratio.precision(4);
+    if (std::abs(crankArm) > 1e-12) ratio << kneeArm / crankArm;
     templates.push_back(std::string(parallelogram ? "parallelogram knee (loops/parallelogram_knee.hpp)" : "planar four-bar") +
                         ": " + B[std::size_t(motor)].id + " -> " + B[std::size_t(coupler)].id + " closes on " +
                         B[std::size_t(knee)].id + " (loop " + l.name + ")" +
-                        (parallelogram ? "; unit transmission (knee angle = crank angle)." : "."));
+                        (parallelogram ? "; unit transmission (knee angle = crank angle)."
+                         : std::abs(crankArm) > 1e-12
+                             ? "; transmission (crank rate / " + B[std::size_t(knee)].id + " rate) " + ratio.str() +
+                                   " at qpos0, configuration-dependent: generic closures (RD, FD and DMC take it as is)."
+                             : "; at a toggle (singular) position at qpos0."));
   }
 
   // --- write the header

@@ -4,6 +4,7 @@
 /// allocates on the heap, throws or uses RTTI.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cmath>
 
 /// Forces inlining of the small spatial-algebra kernels (they sit in the innermost loops).
 #if defined(__GNUC__) || defined(__clang__)
@@ -46,6 +47,18 @@ enum class ReferenceFrame {
   World,               ///< spatial velocity at the world origin, in world axes
   LocalWorldAligned,   ///< [omega; d/dt p] of the frame origin, in world axes
 };
+
+/// s = sin t, c = cos t in one call where the C library has one (glibc's sincos gives the same
+/// values as its sin and cos: they share the kernels), else two calls. Used once per revolute
+/// joint per forward pass.
+SPWBC_INLINE void sinCos(Scalar t, Scalar& s, Scalar& c) {
+#if defined(__GLIBC__) && defined(__USE_GNU)
+  ::sincos(t, &s, &c);
+#else
+  s = std::sin(t);
+  c = std::cos(t);
+#endif
+}
 
 constexpr const char* to_string(ReferenceFrame f) {
   switch (f) {

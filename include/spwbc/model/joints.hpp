@@ -50,8 +50,8 @@ struct JointRevolute {
   /// shortcuts for the coordinate axes.
   template <class Q>
   static void rotation(const Vector3& a, const Eigen::MatrixBase<Q>& q, Matrix3& R) {
-    const Scalar t = q[0];
-    const Scalar c = std::cos(t), s = std::sin(t);
+    Scalar s, c;
+    sinCos(q[0], s, c);
     if (a.y() == 0.0 && a.z() == 0.0 && a.x() == 1.0) {
       R(0, 0) = 1; R(0, 1) = 0; R(0, 2) = 0;
       R(1, 0) = 0; R(1, 1) = c; R(1, 2) = -s;
@@ -126,7 +126,8 @@ struct JointRevoluteAxis : JointRevolute {
   template <class Q>
   static void rotation(const Vector3&, const Eigen::MatrixBase<Q>& q, Matrix3& R) {
     constexpr int a = (Axis + 1) % 3, b = (Axis + 2) % 3;
-    const Scalar c = std::cos(q[0]), s = std::sin(q[0]);  // one sincos
+    Scalar s, c;
+    sinCos(q[0], s, c);
     R.setZero();
     R(Axis, Axis) = 1;
     R(a, a) = c;

@@ -73,8 +73,8 @@ TEST(HumanoidWbc, FdAndRdAgainstTheFullModel) {
   runRandomStates(f, fd, "FD", wf, min_f, df, nf);
   runRandomStates(f, rd, "RD", wr, min_r, dr, nr);
   EXPECT_GE(nf, 10);
-  EXPECT_LE(df, nf);  // at most one degraded tick in four
-  EXPECT_LE(dr, nr);
+  EXPECT_EQ(df, 0);  // every level feasible by construction: no Degraded tick (measured 0 of 60 each)
+  EXPECT_EQ(dr, 0);
   // level-0 rows: same tolerances as the biped's (HQP regularisation bias on ~1e3 N steps)
   EXPECT_LT(wf.base, 1e-5);
   EXPECT_LT(wf.actuated, 1e-6);

@@ -37,7 +37,7 @@ namespace {
 template <class Ctrl>
 void randomStates(WbcFixture& f, Ctrl& ctrl, const char* name, WorstError (&err)[5], Scalar& min_loop_violation,
                   int& degraded, int& n) {
-  for (int k = 0; k < 40 && n < 25; ++k) {
+  for (int k = 0; k < 160 && n < 100; ++k) {
     Vec<39> q;
     Vec<34> v;
     if (!f.randomClosedState(q, v)) continue;
@@ -73,9 +73,11 @@ TEST(Wbc, FdSatisfiesTheFullEquationsOfMotionAndLoopConstraints) {
   int degraded = 0, n = 0;
   Scalar min_loop = 1e9;
   randomStates(f, fd, "FD", err, min_loop, degraded, n);
-  EXPECT_GE(n, 20);
+  EXPECT_GE(n, 80);
   std::printf("[ status   ] FD: %d of %d ticks degraded (a lower level failed)\n", degraded, 4 * n);
-  EXPECT_LE(degraded, n / 5);
+  // Every level of these problems is feasible by construction (levels >= 1 keep the point of the
+  // level above): a Degraded tick is a solver failure (measured 0 of 400, Release and ASan -O1).
+  EXPECT_EQ(degraded, 0);
   // Level-0 rows hold to the HQP's regularisation bias (eps = 1e-8 on steps of ~1e3 N): tolerances
   // in N, N m and m/s² (measured: base 1.8e-7, loop 1.1e-5, contacts 1.1e-5).
   EXPECT_LT(err[0].value(), 1e-5);
@@ -94,9 +96,9 @@ TEST(Wbc, RdDropsEq6AndSatisfiesTheRest) {
   int degraded = 0, n = 0;
   Scalar min_loop = 1e9;
   randomStates(f, rd, "RD", err, min_loop, degraded, n);
-  EXPECT_GE(n, 20);
+  EXPECT_GE(n, 80);
   std::printf("[ status   ] RD: %d of %d ticks degraded; smallest eq. 6 residual %.3g\n", degraded, 4 * n, min_loop);
-  EXPECT_LE(degraded, n / 5);
+  EXPECT_EQ(degraded, 0);  // feasible by construction, as FD's (measured 0 of 400)
   EXPECT_LT(err[0].value(), 1e-5);
   EXPECT_LT(err[2].value(), 1e-6);
   EXPECT_LT(err[4].value(), 1e-4);

@@ -69,6 +69,12 @@ if(SPWBC_BUILD_TESTS)
   # first one (16.39 s).
   add_test(NAME humanoid_sim_drops_rd COMMAND biped_sim --robot humanoid --duration 20 --check-estimate --controller rd)
   set_tests_properties(humanoid_sim_drops_rd PROPERTIES LABELS mujoco TIMEOUT 300)
+  # The MPC off the control tick (the planner's external MPC), its solutions used 10 ticks (one MPC
+  # period) after their measurement: the humanoid's quick walk, exit code 0 = stayed up, the speed
+  # within 30 % of the command and the estimate within its bounds.
+  add_test(NAME humanoid_walk_quick_mpc_latency_rd
+           COMMAND biped_sim --robot humanoid --walk --quick --check-estimate --mpc-latency 10 --controller rd)
+  set_tests_properties(humanoid_walk_quick_mpc_latency_rd PROPERTIES LABELS mujoco TIMEOUT 300)
   # one closed-loop run per formulation, both robots, standing and walking: also run under ASan +
   # UBSan by `SPWBC_SANITIZE_SIM=1 scripts/test_sanitizers.sh` (label `sanitizers_sim`)
   set_tests_properties(biped_walk_quick_rd humanoid_sim_quick_fd biped_sim_quick_dmc PROPERTIES LABELS "mujoco;sanitizers_sim")

@@ -9,7 +9,9 @@
 /// --walk replaces that scenario by locomotion: the planner of include/spwbc/locomotion/ (gait
 /// schedule, centroidal MPC, swing trajectories) makes every tick's references, and the swing
 /// leg's drives track SPIK joint references of the swing trajectory (--swing-pd;
-/// docs/locomotion.md); --compute-delay emulates a slower computer (docs/simulation.md).
+/// docs/locomotion.md); --compute-delay emulates a slower computer (docs/simulation.md);
+/// --mpc-latency L takes the MPC off the control tick (the planner's external MPC): each solve is
+/// made as a lower-priority thread would, and its solution is used L ticks after its measurement.
 ///
 ///   biped_sim [--robot biped|humanoid] [--controller rd|fd|dmc] [--duration S] [--out DIR]
 ///             [--no-disturbances] [--quick] [--drop-height M] [--walk] [--compute-delay F] ...
@@ -94,6 +96,7 @@ struct Options {
   Scalar lift_height = 0.04;      // [m] swing apex (h of S2; the library's default is 0.08)
   Scalar walk_timing[2] = {-1, -1};  // walk gait period, stance [s] (< 0: GaitSettings' default)
   Scalar compute_delay = 0;       // > 0: each tick's command takes effect after its measured tick time × this factor
+  int mpc_latency = 0;            // > 0: the MPC solved off the control tick, its solution used this many ticks later
   Scalar contact_height = 0;      // [m] > 0: a swing sole lower than this counts as touched down (0: schedule only)
   Scalar swing_pd[2] = {300, 10};  // drive PD of the swing leg on SPIK references of the swing trajectory (0: off)
   Scalar roll_gate = 0.6;          // [rad/s] > 0: a stance sole turning faster is not a fixed contact point (0: off)
@@ -298,6 +301,7 @@ bool parse(int argc, char** argv, Options& o) {
     else if (a == "--contact-height") o.contact_height = std::atof(next("metres"));
     else if (a == "--lift-height") o.lift_height = std::atof(next("metres"));
     else if (a == "--compute-delay") o.compute_delay = std::atof(next("factor"));
+    else if (a == "--mpc-latency") o.mpc_latency = std::atoi(next("ticks"));
     else if (a == "--swing-pd") {
       if (std::sscanf(next("KP,KD"), "%lf,%lf", &o.swing_pd[0], &o.swing_pd[1]) != 2) return false;
     }
@@ -316,7 +320,7 @@ bool parse(int argc, char** argv, Options& o) {
                 "          [--ground-truth] [--check-estimate] [--ground-prior SIGMA] [--roll-gate W] [--world-reference] [--record FILE]\n"
                 "          [--walk] [--walk-speed V] [--yaw-rate W] [--lift-height H] [--walk-timing T,TST] [--walk-height DZ]\n"
                 "          [--swing-gains KP_LIN,KD_LIN,KP_ANG,KD_ANG] [--wrench-weight W] [--loop-force-weight W]\n"
-                "          [--contact-height H] [--compute-delay F] [--swing-pd KP,KD]\n"
+                "          [--contact-height H] [--compute-delay F] [--mpc-latency TICKS] [--swing-pd KP,KD]\n"
                 "          [--drop-height M] [--body-gains KP_LIN,KD_LIN,KP_ANG,KD_ANG] [--floor-friction MU]\n"
                 "          [--render DIR] [--render-fps F]");
       std::exit(0);
@@ -433,6 +437,13 @@ int run(const Options& opt) {
   // wrenches f^mpc; its single rigid body, nominal footholds, sole size and CoM height come from
   // the model at the start pose.
   static locomotion::LocomotionPlanner<10> planner;
+  // --mpc-latency: the MPC "thread" (emulated deterministically: solved when the planner posts the
+  // problem, handed back --mpc-latency ticks after the measurement it was built from)
+  static locomotion::CentroidalMpc<10> mpc_worker;
+  static locomotion::MpcInput<10> mpc_request;
+  static locomotion::MpcTrajectory<10> mpc_solution;
+  long mpc_stamp = 0, mpc_due = -1, planner_ticks = 0;
+  std::vector<double> planner_us;
   locomotion::LocomotionMeasurement lm;
   locomotion::LocomotionCommand lcmd;
   locomotion::PlannerReferences lrefs;
@@ -465,6 +476,12 @@ int run(const Options& opt) {
     lcmd.height = c0.z() - ground + opt.walk_height_offset;
     planner.swing_settings.lift_height = opt.lift_height;
     if (opt.walk_timing[0] > 0) planner.schedule.settings.walk = {opt.walk_timing[0], opt.walk_timing[1]};
+    if (opt.mpc_latency > 0) {
+      planner.settings.external_mpc = true;
+      mpc_worker.model = planner.mpc.model;
+      mpc_worker.settings = planner.mpc.settings;
+      planner_us.reserve(std::size_t(sched.end / robot.period()) + 16);
+    }
     planner.reset(lm);
     mpc_us.reserve(std::size_t(sched.end / (planner.settings.mpc_every * robot.period())) * 2 + 16);
     std::printf("locomotion: SRB mass %.1f kg, CoM height %.3f m, feet at y = %+.3f / %+.3f m, sole %.3f x %.3f m\n",
@@ -627,12 +644,27 @@ int run(const Options& opt) {
       // contact (a kinematic contact estimate from the controller's state); default off
       for (int sd = 0; sd < 2; ++sd) lm.contact[sd] = lm.sole[sd].z() - planner.footstep.ground_height < opt.contact_height;
       lm.contact_valid = opt.contact_height > 0;
+      if (mpc_due >= 0 && planner_ticks >= mpc_due) {  // the MPC "thread" hands its solution back
+        planner.publishMpcSolution(mpc_solution, mpc_stamp);
+        mpc_due = -1;
+      }
       const auto c0 = std::chrono::steady_clock::now();
       const locomotion::PlannerStatus ps = planner.update(dt, lcmd, lm, lrefs);
       const auto c1 = std::chrono::steady_clock::now();
+      ++planner_ticks;
       if (ps.solved_this_tick) {
         mpc_us.push_back(std::chrono::duration<double, std::micro>(c1 - c0).count());
         if (ps.mpc != locomotion::MpcStatus::Optimal) ++mpc_not_ok;
+      }
+      if (opt.mpc_latency > 0) {
+        planner_us.push_back(std::chrono::duration<double, std::micro>(c1 - c0).count());
+        if (mpc_due < 0 && planner.takeMpcRequest(mpc_request, mpc_stamp)) {  // the thread is free: solve
+          const auto s0 = std::chrono::steady_clock::now();
+          if (mpc_worker.solve(mpc_request) != locomotion::MpcStatus::Optimal) ++mpc_not_ok;
+          mpc_us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - s0).count());
+          mpc_solution = mpc_worker.trajectory();
+          mpc_due = mpc_stamp + opt.mpc_latency;
+        }
       }
       locomotion::writeReferences<D>(lrefs, R::pelvis_frame, ref);
       ++phase_ticks[std::size_t(ref.mode)];
@@ -944,9 +976,16 @@ int run(const Options& opt) {
     std::printf("swing task             RMS |p̈_solution - p̈*| %.2f m/s², RMS |p̈*| %.2f m/s² (linear, over the swing ticks)\n",
                 std::sqrt(swing_res2 / double(std::max<long>(1, swing_n))),
                 std::sqrt(swing_des2 / double(std::max<long>(1, swing_n))));
-    std::printf("MPC (N = 10, 100 Hz)   %zu solves, %ld not optimal; planner tick with a solve: median %.0f us, max %.0f us\n",
-                mpc_us.size(), mpc_not_ok, percentile(mpc_us, 0.5),
-                mpc_us.empty() ? 0.0 : *std::max_element(mpc_us.begin(), mpc_us.end()));
+    if (opt.mpc_latency > 0)
+      std::printf("MPC (N = 10, 100 Hz)   off the control tick, used %d ticks after its measurement: %zu solves, %ld not "
+                  "optimal, solve median %.0f us, max %.0f us; planner tick median %.0f us, max %.0f us\n",
+                  opt.mpc_latency, mpc_us.size(), mpc_not_ok, percentile(mpc_us, 0.5),
+                  mpc_us.empty() ? 0.0 : *std::max_element(mpc_us.begin(), mpc_us.end()), percentile(planner_us, 0.5),
+                  planner_us.empty() ? 0.0 : *std::max_element(planner_us.begin(), planner_us.end()));
+    else
+      std::printf("MPC (N = 10, 100 Hz)   %zu solves, %ld not optimal; planner tick with a solve: median %.0f us, max %.0f us\n",
+                  mpc_us.size(), mpc_not_ok, percentile(mpc_us, 0.5),
+                  mpc_us.empty() ? 0.0 : *std::max_element(mpc_us.begin(), mpc_us.end()));
     for (std::size_t i = 0; i < segments.size(); ++i)
       std::printf("segment %zu  %5.1f-%5.1f s  command %.2f m/s  mean forward speed (2nd half) %.3f m/s\n", i,
                   i == 0 ? 0.0 : segments[i - 1].t_end, segments[i].t_end, segments[i].speed,

@@ -10,6 +10,14 @@ int spwbc_strict_locomotion_marker() {
   const spwbc::locomotion::LocomotionMeasurement m;
   planner.reset(m);
   const auto st = planner.update(1e-3, spwbc::locomotion::LocomotionCommand{}, m, refs);
+  // the external MPC's hand-over
+  static spwbc::locomotion::CentroidalMpc<10> worker;
+  static spwbc::locomotion::MpcInput<10> request;
+  long stamp = 0;
+  if (planner.takeMpcRequest(request, stamp)) {
+    worker.solve(request);
+    planner.publishMpcSolution(worker.trajectory(), stamp);
+  }
   return st.mpc == spwbc::locomotion::MpcStatus::Optimal ? 1 : 0;
 }
 

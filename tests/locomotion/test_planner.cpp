@@ -120,4 +120,83 @@ TEST(NoMalloc, PlannerTickWithMpcScheduleAndSwing) {
   EXPECT_GT(solves, 100);
   EXPECT_TRUE(l.refs.body.p.allFinite());
 }
+
+// The MPC off the control tick (PlannerSettings::external_mpc). Planner B sees the measurements of
+// the inline planner A's closed loop; B's problems are taken after each tick and solved by a second
+// CentroidalMpc configured as A's, and handed back `latency` ticks after their measurement. Checked
+// against things B does not compute itself: at every tick B's references are the last solution
+// handed back evaluated at its age, tau = (tick - stamp) dt; with latency 1, on every tick where A
+// did not solve, B's references are A's (the same problem solved by the same code, one tick
+// later); and B's tick does not allocate.
+TEST(Planner, ExternalMpcUsesEachSolutionAtItsAge) {
+  for (const int latency : {1, 7}) {
+    Loop& a = loop();
+    a.start();
+    static LocomotionPlanner<kN> b;
+    static CentroidalMpc<kN> worker;
+    static MpcInput<kN> request;
+    static MpcTrajectory<kN> pending, used;
+    b.mpc.model = worker.model = a.planner.mpc.model;
+    b.mpc.settings = worker.settings = a.planner.mpc.settings;
+    b.settings.external_mpc = true;
+    b.reset(a.m);
+    used = b.mpc.trajectory();  // reset() solved once: the references of the first ticks
+    ASSERT_EQ(used.status, MpcStatus::Optimal);
+    long used_stamp = -1, stamp = 0, due = -1;
+    test::PlannerRefs rb;
+    LocomotionCommand cmd;
+    cmd.height = 0.85;
+    test::WorstError w_age("external MPC: references vs the solution at its age"),
+        w_inline("external MPC (latency 1) vs inline, ticks without a solve");
+    int solves = 0, compared = 0;
+    long allocations = 0;
+    for (long t = 0; t < 6000; ++t) {
+      cmd.velocity = Vector3(t < 3000 ? 0.5 : 1.2, 0, 0);
+      if (due >= 0 && t >= due) {
+        b.publishMpcSolution(pending, stamp);
+        used = pending;
+        used_stamp = stamp;
+        due = -1;
+      }
+      const LocomotionMeasurement m = a.m;
+      a.tick(cmd);
+      {
+        test::NoMallocScope guard;
+        b.update(kDt, cmd, m, rb);
+        if (due < 0 && b.takeMpcRequest(request, stamp)) {
+          ASSERT_LE(stamp, t);  // a problem posted while the solver was busy waits for it
+          if (latency == 1) ASSERT_EQ(stamp, t);
+          worker.solve(request);
+          pending = worker.trajectory();
+          due = stamp + latency;
+          ++solves;
+        }
+        allocations += guard.allocations();
+      }
+      const Scalar tau = Scalar(t - used_stamp) * kDt;
+      const wbc::FrameReference e = used.bodyReference(tau);
+      Scalar err = (rb.body.p - e.p).norm() + (rb.body.R - e.R).norm() + (rb.body.twist - e.twist).norm() +
+                   (rb.body.accel - e.accel).norm();
+      for (int sd = 0; sd < 2; ++sd)
+        if (b.schedule.inContact(sd)) err += (rb.wrench[sd] - used.wrenchAt(tau, sd)).norm() / 600.0;
+      w_age.add(err);
+      if (latency == 1 && !a.last.solved_this_tick && used_stamp >= 0) {
+        ++compared;
+        w_inline.add((rb.body.p - a.refs.body.p).norm() + (rb.body.twist - a.refs.body.twist).norm() +
+                     (rb.body.accel - a.refs.body.accel).norm() +
+                     ((rb.wrench[0] - a.refs.wrench[0]).norm() + (rb.wrench[1] - a.refs.wrench[1]).norm()) / 600.0);
+      }
+    }
+    std::printf("[ measured ] latency %d ticks: %d solves handed back, %d ticks compared with the inline planner\n",
+                latency, solves, compared);
+    EXPECT_EQ(allocations, 0);
+    EXPECT_GT(solves, 500);
+    // measured 4.8e-16: tau accumulates dt tick by tick in the planner and is (t - stamp) dt here
+    EXPECT_LT(w_age.value(), 1e-12);
+    if (latency == 1) {
+      EXPECT_GT(compared, 4000);
+      EXPECT_LT(w_inline.value(), 1e-12);  // same problems, same solver: measured 0 (bit for bit)
+    }
+  }
+}
 }  // namespace test_planner

@@ -102,6 +102,71 @@ struct MpcInput {
   std::array<std::array<Scalar, 2>, N> foot_yaw{};  ///< sole yaw during step k
 };
 
+/// What the references of a solve read (eqs. 18-19): the predicted states x_0 ... x_N, per step
+/// the SRB acceleration [ω̇; c̈], the foot wrenches and Rz(ψ_k)ᵀ, with the step length and the
+/// body's CoM offset of the solve. A plain fixed-size struct: it can be copied out of the solver
+/// and handed to another thread (LocomotionPlanner's external MPC).
+template <int N>
+struct MpcTrajectory {
+  std::array<MpcState, N + 1> X{};
+  std::array<Vector6, N> acc{};
+  std::array<std::array<Force, 2>, N> U{};
+  std::array<Matrix3, N> T{};
+  Scalar dt = 0.04;
+  Vector3 com_in_body = Vector3::Zero();
+  MpcStatus status = MpcStatus::NotSolved;
+
+  /// Predicted state at time tau >= 0 after the solve: exact solution of M1-M3 with u_k held.
+  MpcState stateAt(Scalar tau) const {
+    int k = 0;
+    Scalar t = 0.0;
+    locate(tau, k, t);
+    const MpcState& x = X[std::size_t(k)];
+    const Vector6& a = acc[std::size_t(k)];
+    MpcState r;
+    r.template segment<3>(0) =
+        x.template segment<3>(0) + T[std::size_t(k)] * (x.template segment<3>(6) * t + 0.5 * t * t * a.template head<3>());
+    r.template segment<3>(3) = x.template segment<3>(3) + x.template segment<3>(9) * t + 0.5 * t * t * a.template tail<3>();
+    r.template segment<3>(6) = x.template segment<3>(6) + a.template head<3>() * t;
+    r.template segment<3>(9) = x.template segment<3>(9) + a.template tail<3>() * t;
+    return r;
+  }
+  /// Body (pelvis) reference of eq. 18 at time tau after the solve: the SRB is rigid, so the body
+  /// origin is c - r (r = R com_in_body), with ṗ = ċ - ω x r, p̈ = c̈ - ω̇ x r - ω x (ω x r).
+  wbc::FrameReference bodyReference(Scalar tau) const {
+    int k = 0;
+    Scalar t = 0.0;
+    locate(tau, k, t);
+    const MpcState x = stateAt(tau);
+    const Vector6& a = acc[std::size_t(k)];
+    wbc::FrameReference ref;
+    ref.R = rotationFromEulerZYX(x.template head<3>());
+    const Vector3 r = ref.R * com_in_body;
+    const Vector3 w = x.template segment<3>(6);
+    ref.p = x.template segment<3>(3) - r;
+    ref.twist << w, x.template segment<3>(9) - w.cross(r);
+    ref.accel << a.template head<3>(), a.template tail<3>() - a.template head<3>().cross(r) - w.cross(w.cross(r));
+    return ref;
+  }
+  /// Contact wrench reference f^mpc of eq. 19 for foot `side` at time tau after the solve.
+  Force wrenchAt(Scalar tau, int side) const {
+    int k = 0;
+    Scalar t = 0.0;
+    locate(tau, k, t);
+    return U[std::size_t(k)][std::size_t(side != 0)];
+  }
+
+ private:
+  void locate(Scalar tau, int& k, Scalar& t) const {
+    const Scalar h = dt > 0.0 ? dt : 1.0;
+    if (!(tau > 0.0)) tau = 0.0;
+    const Scalar kk = std::floor(tau / h);
+    k = kk >= Scalar(N - 1) ? N - 1 : int(kk);
+    t = tau - h * k;
+    if (t > h) t = h;  // beyond the horizon: hold the end of the last step
+  }
+};
+
 template <int N>
 class CentroidalMpc {
   static_assert(N >= 1, "CentroidalMpc: horizon N must be positive");
@@ -130,6 +195,7 @@ class CentroidalMpc {
     for (auto& u : U_) u = {Force::Zero(), Force::Zero()};
     for (auto& T : T_) T.setIdentity();
     n_ = ni_ = 0;
+    snapshot();
   }
 
   /// Builds (M4-M7) and solves the condensed QP; on failure fills the M9 fallback.
@@ -166,6 +232,7 @@ class CentroidalMpc {
       }
     }
     status_ = MpcStatus::Optimal;
+    snapshot();
     return status_;
   }
 
@@ -185,56 +252,17 @@ class CentroidalMpc {
   /// [ω̇; c̈] of the SRB during step k (M2-M3 with u_k; zero in the fallback).
   const Vector6& acceleration(int k) const { return acc_[std::size_t(clampStep(k, N - 1))]; }
 
-  /// Predicted state at time tau >= 0 after the solve: exact solution of M1-M3 with u_k held.
-  MpcState stateAt(Scalar tau) const {
-    int k = 0;
-    Scalar t = 0.0;
-    locate(tau, k, t);
-    const MpcState& x = X_[std::size_t(k)];
-    const Vector6& a = acc_[std::size_t(k)];
-    MpcState r;
-    r.template segment<3>(0) =
-        x.template segment<3>(0) + T_[std::size_t(k)] * (x.template segment<3>(6) * t + 0.5 * t * t * a.template head<3>());
-    r.template segment<3>(3) = x.template segment<3>(3) + x.template segment<3>(9) * t + 0.5 * t * t * a.template tail<3>();
-    r.template segment<3>(6) = x.template segment<3>(6) + a.template head<3>() * t;
-    r.template segment<3>(9) = x.template segment<3>(9) + a.template tail<3>() * t;
-    return r;
-  }
-  /// Body (pelvis) reference of eq. 18 at time tau after the solve: the SRB is rigid, so the body
-  /// origin is c - r (r = R com_in_body), with ṗ = ċ - ω x r, p̈ = c̈ - ω̇ x r - ω x (ω x r).
-  wbc::FrameReference bodyReference(Scalar tau) const {
-    int k = 0;
-    Scalar t = 0.0;
-    locate(tau, k, t);
-    const MpcState x = stateAt(tau);
-    const Vector6& a = acc_[std::size_t(k)];
-    wbc::FrameReference ref;
-    ref.R = rotationFromEulerZYX(x.template head<3>());
-    const Vector3 r = ref.R * model.com_in_body;
-    const Vector3 w = x.template segment<3>(6);
-    ref.p = x.template segment<3>(3) - r;
-    ref.twist << w, x.template segment<3>(9) - w.cross(r);
-    ref.accel << a.template head<3>(), a.template tail<3>() - a.template head<3>().cross(r) - w.cross(w.cross(r));
-    return ref;
-  }
+  /// Predicted state at time tau >= 0 after the solve (MpcTrajectory::stateAt).
+  MpcState stateAt(Scalar tau) const { return traj_.stateAt(tau); }
+  /// Body (pelvis) reference of eq. 18 at time tau after the solve (MpcTrajectory::bodyReference).
+  wbc::FrameReference bodyReference(Scalar tau) const { return traj_.bodyReference(tau); }
   /// Contact wrench reference f^mpc of eq. 19 for foot `side` at time tau after the solve.
-  Force wrenchAt(Scalar tau, int side) const {
-    int k = 0;
-    Scalar t = 0.0;
-    locate(tau, k, t);
-    return U_[std::size_t(k)][std::size_t(side != 0)];
-  }
+  Force wrenchAt(Scalar tau, int side) const { return traj_.wrenchAt(tau, side); }
+  /// The last solve's trajectory (what the three above read), to copy out.
+  const MpcTrajectory<N>& trajectory() const { return traj_; }
 
  private:
   static int clampStep(int k, int hi) { return k < 0 ? 0 : (k > hi ? hi : k); }
-  void locate(Scalar tau, int& k, Scalar& t) const {
-    const Scalar dt = settings.dt > 0.0 ? settings.dt : 1.0;
-    if (!(tau > 0.0)) tau = 0.0;
-    const Scalar kk = std::floor(tau / dt);
-    k = kk >= Scalar(N - 1) ? N - 1 : int(kk);
-    t = tau - dt * k;
-    if (t > dt) t = dt;  // beyond the horizon: hold the end of the last step
-  }
 
   // X = Γ U + X_free (M5), per-step wrenches u = G y and the accelerations of M2-M3
   void extractSolution() {
@@ -429,7 +457,17 @@ class CentroidalMpc {
       if (cr) U_[kk][1](5) = (1.0 - alpha) * w;
       x = nx;
     }
+    snapshot();
     return status_;
+  }
+  void snapshot() {
+    traj_.X = X_;
+    traj_.acc = acc_;
+    traj_.U = U_;
+    traj_.T = T_;
+    traj_.dt = settings.dt;
+    traj_.com_in_body = model.com_in_body;
+    traj_.status = status_;
   }
 
   Qp qp_;
@@ -447,6 +485,7 @@ class CentroidalMpc {
   std::array<std::array<Force, 2>, N> U_{};
   int n_ = 0, ni_ = 0;
   MpcStatus status_ = MpcStatus::NotSolved;
+  MpcTrajectory<N> traj_;
 };
 
 }  // namespace spwbc::locomotion

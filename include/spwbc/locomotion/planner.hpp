@@ -9,6 +9,16 @@
 /// The reference trajectory of the MPC (P1) starts at the measured CoM and follows the commanded
 /// velocity (ramped at `max_accel`) and yaw rate at the commanded height with zero roll and pitch:
 ///   yaw_k = yaw_0 + w t_k,  c_k = c_0 + Σ Rz(yaw) v dt,  ω_k = w e_z,  ċ_k = Rz(yaw_k) v.   (P1)
+///
+/// MPC off the control thread (PlannerSettings::external_mpc): update() then never solves. When a
+/// solve is due it posts the MPC problem (takeMpcRequest: the input and the tick it was measured
+/// at); whoever solves it (a lower-priority thread, with its own CentroidalMpc configured as
+/// `mpc`) hands the result back with publishMpcSolution, and the first update() after that reads
+/// its references from it at the time elapsed since the measurement, tau = (tick - stamp) dt: a
+/// solve that takes L ticks is L ticks old when it is used. reset() solves once on the calling
+/// thread, so that the references are defined from the first tick. The request and the
+/// trajectory are plain fixed-size structs; the three calls are not synchronised with each other:
+/// across threads, make them under one lock or copy through your own mailbox.
 #include "spwbc/locomotion/centroidal_mpc.hpp"
 #include "spwbc/locomotion/footstep.hpp"
 #include "spwbc/locomotion/gait.hpp"
@@ -49,12 +59,14 @@ struct PlannerSettings {
   /// ±0.1 m/s at the gait frequency, which the raw velocity would read as "still moving" at every
   /// double support (the robot then steps on forever); 0.4 s passes 30 % of a 1.25 Hz sway.
   Scalar stand_speed_filter = 0.4;
+  /// The MPC is solved outside update() (takeMpcRequest / publishMpcSolution, file comment).
+  bool external_mpc = false;
 };
 
 /// Status of one planner tick.
 struct PlannerStatus {
   MpcStatus mpc = MpcStatus::NotSolved;  ///< status of the last MPC solve
-  bool solved_this_tick = false;
+  bool solved_this_tick = false;        ///< update() solved the MPC (never with external_mpc)
   bool input_valid = true;               ///< false: non-finite measurement (held the last one)
 };
 
@@ -87,6 +99,29 @@ class LocomotionPlanner {
     }
     mpc.reset();
     status_ = PlannerStatus{};
+    request_pending_ = mailbox_full_ = false;
+    request_stamp_ = mailbox_stamp_ = 0;
+    if (settings.external_mpc) {  // one solve here: references defined from the first tick
+      buildMpcInput(footstepInput());
+      status_.mpc = mpc.solve(input_);
+    }
+    active_ = mpc.trajectory();
+  }
+
+  /// External MPC: the problem posted by the last update() that found a solve due (true once per
+  /// posted problem); `stamp` = the tick of its measurement, to give back to publishMpcSolution.
+  bool takeMpcRequest(MpcInput<N>& in, long& stamp) {
+    if (!request_pending_) return false;
+    in = request_;
+    stamp = request_stamp_;
+    request_pending_ = false;
+    return true;
+  }
+  /// External MPC: the solution of the problem taken with `stamp`; the next update() uses it.
+  void publishMpcSolution(const MpcTrajectory<N>& solution, long stamp) {
+    mailbox_ = solution;
+    mailbox_stamp_ = stamp;
+    mailbox_full_ = true;
   }
 
   /// One control tick of dt seconds: fills `out` (phase, body, swing feet, wrenches): a
@@ -143,20 +178,38 @@ class LocomotionPlanner {
     }
     // MPC every mpc_every ticks and at contact changes
     tau_ += h;
-    if (tick_ % (settings.mpc_every > 0 ? settings.mpc_every : 1) == 0 || event || mpc.status() == MpcStatus::NotSolved) {
-      buildMpcInput(fin);
-      status_.mpc = mpc.solve(input_);
-      status_.solved_this_tick = true;
-      tau_ = 0.0;
+    const bool due = tick_ % (settings.mpc_every > 0 ? settings.mpc_every : 1) == 0 || event ||
+                     active_.status == MpcStatus::NotSolved;
+    if (!settings.external_mpc) {
+      if (due) {
+        buildMpcInput(fin);
+        status_.mpc = mpc.solve(input_);
+        active_ = mpc.trajectory();
+        status_.solved_this_tick = true;
+        tau_ = 0.0;
+      }
+    } else {
+      if (mailbox_full_) {  // a solution came back: its references, as old as its measurement
+        active_ = mailbox_;
+        status_.mpc = active_.status;
+        tau_ = Scalar(tick_ - mailbox_stamp_) * h;
+        mailbox_full_ = false;
+      }
+      if (due) {
+        buildMpcInput(fin);
+        request_ = input_;
+        request_stamp_ = tick_;
+        request_pending_ = true;
+      }
     }
     ++tick_;
     // references of this tick
     out.phase = schedule.phase();
-    out.body = mpc.bodyReference(tau_);
+    out.body = active_.bodyReference(tau_);
     for (int s = 0; s < 2; ++s) {
       const auto ss = std::size_t(s);
       if (schedule.inContact(s)) {
-        out.wrench[ss] = mpc.wrenchAt(tau_, s);
+        out.wrench[ss] = active_.wrenchAt(tau_, s);
         out.foot[ss] = wbc::FrameReference{};
         out.foot[ss].R = rotZ(meas_.sole_yaw[s]);
         out.foot[ss].p = meas_.sole[s];
@@ -235,6 +288,11 @@ class LocomotionPlanner {
 
   LocomotionMeasurement meas_;
   MpcInput<N> input_;
+  MpcTrajectory<N> active_;   ///< the solution the references are read from
+  MpcInput<N> request_;       ///< external MPC: the posted problem
+  MpcTrajectory<N> mailbox_;  ///< external MPC: the solution handed back
+  long request_stamp_ = 0, mailbox_stamp_ = 0;
+  bool request_pending_ = false, mailbox_full_ = false;
   std::array<SwingTrajectory, 2> swing_{};
   std::array<bool, 2> was_contact_{{true, true}};
   Vector3 v_f_ = Vector3::Zero();

@@ -16,8 +16,7 @@ bool bipedExtras(const spwbc::robots::BipedModel& model, spwbc::tools::MjcfExtra
   const r::BipedGeometry geo = r::bipedGeometry();
   ex.model_name = "spwbc_biped";
   ex.timestep = 0.0005;
-  ex.worldbody = t::floorXml(geo.friction);
-  ex.asset += t::floorAssetXml();
+  t::addFloor(ex, geo.friction);
   for (int side = 0; side < 2; ++side)
     ex.body_xml.emplace_back(std::string(side == 0 ? "l_" : "r_") + "ankle_roll",
                              t::footSpheresXml(side == 0 ? "l_" : "r_", geo.foot_vertices, 4, geo.friction));

@@ -17,8 +17,7 @@ bool humanoidExtras(const spwbc::robots::HumanoidModel& model, spwbc::tools::Mjc
   const r::HumanoidGeometry geo = r::humanoidGeometry();
   ex.model_name = "spwbc_humanoid";
   ex.timestep = 0.0005;
-  ex.worldbody = t::floorXml(geo.friction);
-  ex.asset += t::floorAssetXml();
+  t::addFloor(ex, geo.friction);
   for (int side = 0; side < 2; ++side) {
     const std::string s = side == 0 ? "l_" : "r_";
     ex.body_xml.emplace_back(s + "ankle_roll", t::footSpheresXml(s, geo.foot_vertices, 4, geo.friction));

@@ -19,21 +19,20 @@ inline constexpr double kContactRadius = 0.005;
 /// MuJoCo friction triple (sliding μ, torsional, rolling) of the floor and the foot spheres.
 inline std::string contactFriction(double mu) { return num(mu) + " 0.005 0.0001"; }
 
-/// World-body XML: a light and the floor plane. Only the floor (contype 1) and the foot spheres
-/// (conaffinity 1) take part in collisions: every other geom has contype = conaffinity = 0 (the
-/// writer's <default>), and two spheres never collide.
-/// The floor: a plane (infinite for collisions; size 0 0 also draws it to the horizon) with a 0.5 m
-/// checker material (floorAssetXml) so that motion shows in rendered frames. Rendering only: the
-/// plane's size and material do not enter the dynamics.
-inline std::string floorXml(double mu) {
-  return "    <light name=\"sun\" pos=\"0 0 4\" dir=\"0 0 -1\" directional=\"true\"/>\n"
-         "    <geom name=\"floor\" type=\"plane\" size=\"0 0 0.1\" contype=\"1\" conaffinity=\"0\" condim=\"3\""
-         " friction=\"" + contactFriction(mu) + "\" material=\"floor_grid\"/>\n";
-}
-inline std::string floorAssetXml() {
-  return "    <texture name=\"floor_grid\" type=\"2d\" builtin=\"checker\" rgb1=\"0.82 0.82 0.82\" rgb2=\"0.62 0.62 0.62\""
-         " width=\"256\" height=\"256\"/>\n"
-         "    <material name=\"floor_grid\" texture=\"floor_grid\" texrepeat=\"1 1\" texuniform=\"true\"/>\n";
+/// The floor of a reference robot's MJCF: a light and the floor plane at the top of the world
+/// body, and the plane's material in the assets (the two must go together). Only the floor
+/// (contype 1) and the foot spheres (conaffinity 1) take part in collisions: every other geom has
+/// contype = conaffinity = 0 (the writer's <default>), and two spheres never collide. The plane is
+/// infinite for collisions (size 0 0 also draws it to the horizon), with a 0.5 m checker material
+/// so that motion shows in rendered frames; its size and material do not enter the dynamics.
+template <class Tree>
+void addFloor(MjcfExtras<Tree>& ex, double mu) {
+  ex.worldbody = "    <light name=\"sun\" pos=\"0 0 4\" dir=\"0 0 -1\" directional=\"true\"/>\n"
+                 "    <geom name=\"floor\" type=\"plane\" size=\"0 0 0.1\" contype=\"1\" conaffinity=\"0\" condim=\"3\""
+                 " friction=\"" + contactFriction(mu) + "\" material=\"floor_grid\"/>\n";
+  ex.asset += "    <texture name=\"floor_grid\" type=\"2d\" builtin=\"checker\" rgb1=\"0.82 0.82 0.82\" rgb2=\"0.62 0.62 0.62\""
+              " width=\"256\" height=\"256\"/>\n"
+              "    <material name=\"floor_grid\" texture=\"floor_grid\" texrepeat=\"1 1\" texuniform=\"true\"/>\n";
 }
 
 /// Contact spheres `<prefix>foot_<k>` (k = 0 .. n-1) under the sole vertices (foot frame).

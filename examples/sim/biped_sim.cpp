@@ -936,7 +936,7 @@ int run(const Options& opt) {
   // --- Summary ----------------------------------------------------------------------------------
   constexpr Scalar deg = 180 / kPi;
   const double med = percentile(tick_us, 0.5), p99 = percentile(tick_us, 0.99),
-               mx = tick_us.empty() ? 0 : *std::max_element(tick_us.begin(), tick_us.end());
+               mx = percentile(tick_us, 1.0);
   std::printf("\n== summary: %s %s ==\n", R::name, ctrl->name());
   if (fell) std::printf("result                 FELL at t = %.3f s\n", t_fall);
   else std::printf("result                 stayed up (%.1f s simulated)\n", sched.end);
@@ -980,12 +980,10 @@ int run(const Options& opt) {
       std::printf("MPC (N = 10, 100 Hz)   off the control tick, used %d ticks after its measurement: %zu solves, %ld not "
                   "optimal, solve median %.0f us, max %.0f us; planner tick median %.0f us, max %.0f us\n",
                   opt.mpc_latency, mpc_us.size(), mpc_not_ok, percentile(mpc_us, 0.5),
-                  mpc_us.empty() ? 0.0 : *std::max_element(mpc_us.begin(), mpc_us.end()), percentile(planner_us, 0.5),
-                  planner_us.empty() ? 0.0 : *std::max_element(planner_us.begin(), planner_us.end()));
+                  percentile(mpc_us, 1.0), percentile(planner_us, 0.5), percentile(planner_us, 1.0));
     else
       std::printf("MPC (N = 10, 100 Hz)   %zu solves, %ld not optimal; planner tick with a solve: median %.0f us, max %.0f us\n",
-                  mpc_us.size(), mpc_not_ok, percentile(mpc_us, 0.5),
-                  mpc_us.empty() ? 0.0 : *std::max_element(mpc_us.begin(), mpc_us.end()));
+                  mpc_us.size(), mpc_not_ok, percentile(mpc_us, 0.5), percentile(mpc_us, 1.0));
     for (std::size_t i = 0; i < segments.size(); ++i)
       std::printf("segment %zu  %5.1f-%5.1f s  command %.2f m/s  mean forward speed (2nd half) %.3f m/s\n", i,
                   i == 0 ? 0.0 : segments[i - 1].t_end, segments[i].t_end, segments[i].speed,

@@ -94,12 +94,16 @@ struct Mujoco {
     if (m) mj_deleteModel(m);
   }
   bool ok() const { return m && d && error.empty() && sole >= 0; }
+  /// The first of the <connect>'s three constraint rows at the state last forwarded (-1: none).
+  int loopRow() const {
+    for (int r = 0; r < d->nefc; ++r)
+      if (d->efc_type[r] == mjCNSTR_EQUALITY && d->efc_id[r] == fk::MujocoIndex::equality[0]) return r;
+    return -1;
+  }
   /// The three rows of the <connect> in efc_J (MuJoCo dof order), at the state last forwarded.
   MatX loopRows() const {
     MatX J(3, m->nv);
-    int r0 = -1;
-    for (int r = 0; r < d->nefc && r0 < 0; ++r)
-      if (d->efc_type[r] == mjCNSTR_EQUALITY && d->efc_id[r] == fk::MujocoIndex::equality[0]) r0 = r;
+    const int r0 = loopRow();
     EXPECT_GE(r0, 0);
     for (int k = 0; k < 3; ++k)
       for (int j = 0; j < m->nv; ++j) J(k, j) = r0 < 0 ? 0.0 : d->efc_J[std::size_t((r0 + k) * m->nv + j)];
@@ -174,9 +178,8 @@ TEST_F(FourBarKnee, TransmissionIsNotUnitAndSpikFollowsTheGeometry) {
     fk::LoopData ld;
     ASSERT_TRUE(solveInverseVelocity(model, data, lm, ld, q, v).ok());
     mj.forward(q, Vec<NV>::Zero());
-    const MatX Jmj = mj.loopRows();
-    int r0 = 0;
-    while (mj.d->efc_type[r0] != mjCNSTR_EQUALITY) ++r0;
+    const int r0 = mj.loopRow();
+    ASSERT_GE(r0, 0);
     for (int k = 0; k < 3; ++k) wClose.add(std::abs(mj.d->efc_pos[r0 + k]));
     const double r = analyticTransmission(mj);
     wRatio.add(std::abs(v[kMotor] - r));
@@ -228,26 +231,25 @@ std::vector<State> states(const fk::Model& model, fk::Data& data, const fk::Loop
 /// and J̇_l v by central differences of efc_J along v_mj.
 struct MujocoTerms {
   MatX H, Jl, Jsole;
-  VecX nle, dJlv, Pdv;
-  MatX P;
+  VecX nle, dJlv;
 };
 MujocoTerms mujocoTerms(Mujoco& mj, const Vec<NQ>& q, const Vec<NV>& v) {
   MujocoTerms t;
   const int nv = mj.m->nv;
   mj.forward(q, v);
-  t.P = mj.map.velocityMap(q);
-  t.Pdv = mj.map.velocityMapDotTimes(q, v);
+  const MatX P = mj.map.velocityMap(q);
+  const VecX Pdv = mj.map.velocityMapDotTimes(q, v);
   MatX Hmj(nv, nv);
   mj_fullM(mj.m, Hmj.data(), mj.d->qM);
-  t.H = t.P.transpose() * Hmj * t.P;
+  t.H = P.transpose() * Hmj * P;
   const VecX bias = Eigen::Map<const VecX>(mj.d->qfrc_bias, nv);
-  t.nle = t.P.transpose() * (bias + Hmj * t.Pdv);
+  t.nle = P.transpose() * (bias + Hmj * Pdv);
   const MatX efc = mj.loopRows();
-  t.Jl = -efc * t.P;
+  t.Jl = -efc * P;
   MatX jacp(3, nv), jacr(3, nv), J6(6, nv);
   mj_jacSite(mj.m, mj.d, jacp.data(), jacr.data(), mj.sole);
   J6 << jacr, jacp;
-  t.Jsole = J6 * t.P;
+  t.Jsole = J6 * P;
   // d/dt(efc_J) v_mj by central differences along v_mj (h: truncation h² ~ 1e-10, round-off
   // ε/h ~ 1e-11 on J̇ v of order 1)
   const double h = 1e-5;
@@ -262,7 +264,7 @@ MujocoTerms mujocoTerms(Mujoco& mj, const Vec<NQ>& q, const Vec<NV>& v) {
   }
   std::copy(qpos0.begin(), qpos0.end(), mj.d->qpos);
   mj_forward(mj.m, mj.d);
-  t.dJlv = -((Jpm[0] - Jpm[1]) / (2 * h)) * vmj - efc * t.Pdv;  // d/dt(−efc_J P) v
+  t.dJlv = -((Jpm[0] - Jpm[1]) / (2 * h)) * vmj - efc * Pdv;  // d/dt(−efc_J P) v
   return t;
 }
 
@@ -290,16 +292,16 @@ TEST_F(FourBarKnee, FdAndRdObeyMujocosDynamicsThroughTheFourBar) {
       wHold("fourbar knee: RD - FD motor torques at rest [N m]"),
       wRel("fourbar knee: |RD - FD| / |FD| motor torques, moving");
   double rd_loop_acc = 0, knee_acc = 0;
-  for (int mode = 0; mode < 2; ++mode) {
-    for (std::size_t k = 0; k < all.size(); ++k) {
-      const auto& [q, q_hold, v] = all[k];
-      auto refs = wbc::holdReferences(model, data, params, q_hold);
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    const auto& [q, q_hold, v] = all[k];
+    const MujocoTerms t = mujocoTerms(mj, q, v);  // the model itself: the same in every mode
+    auto refs = wbc::holdReferences(model, data, params, q_hold);
+    for (int mode = 0; mode < 2; ++mode) {  // each mode's HQP sees the states in the same order
       refs.mode = mode;
       wbc::WbcOutput<FourBarKneeLeg> of, orr;
       ASSERT_EQ(fd.tick(q, v, refs, of), wbc::WbcStatus::Ok) << mode << " " << k;
       ASSERT_EQ(rd.tick(q, v, refs, orr), wbc::WbcStatus::Ok) << mode << " " << k;
-      const MujocoTerms t = mujocoTerms(mj, q, v);
-      if (mode == 0) {  // the model itself (the same at every mode)
+      if (mode == 0) {  // H, C + g and J_l of the tick (fd.kin holds the last tick's)
         wH.add((t.H - MatX(fd.kin.H)).cwiseAbs().maxCoeff());
         wN.add((t.nle - VecX(fd.kin.nle)).cwiseAbs().maxCoeff());
         wJ.add((t.Jl - MatX(fd.kin.Jl)).cwiseAbs().maxCoeff());

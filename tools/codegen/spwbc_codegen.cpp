@@ -631,17 +631,18 @@ int main(int argc, char** argv) {
     // turning about ax relative to the parent): crank rate / knee rate.
     const Vec3 cs = C - S;
     const double crankArm = ax.cross(C - M).dot(cs), kneeArm = ax.cross(S - K).dot(cs);
-    std::ostringstream ratio;
-    ratio.precision(4);
-    if (std::abs(crankArm) > 1e-12) ratio << kneeArm / crankArm;
+    std::ostringstream transmission;
+    transmission.precision(4);
+    if (parallelogram)
+      transmission << "; unit transmission (knee angle = crank angle).";
+    else if (std::abs(crankArm) > 1e-12)
+      transmission << "; transmission (crank rate / " << B[std::size_t(knee)].id << " rate) " << kneeArm / crankArm
+                   << " at qpos0, configuration-dependent: generic closures (RD, FD and DMC take it as is).";
+    else
+      transmission << "; at a toggle (singular) position at qpos0.";
     templates.push_back(std::string(parallelogram ? "parallelogram knee (loops/parallelogram_knee.hpp)" : "planar four-bar") +
                         ": " + B[std::size_t(motor)].id + " -> " + B[std::size_t(coupler)].id + " closes on " +
-                        B[std::size_t(knee)].id + " (loop " + l.name + ")" +
-                        (parallelogram ? "; unit transmission (knee angle = crank angle)."
-                         : std::abs(crankArm) > 1e-12
-                             ? "; transmission (crank rate / " + B[std::size_t(knee)].id + " rate) " + ratio.str() +
-                                   " at qpos0, configuration-dependent: generic closures (RD, FD and DMC take it as is)."
-                             : "; at a toggle (singular) position at qpos0."));
+                        B[std::size_t(knee)].id + " (loop " + l.name + ")" + transmission.str());
   }
 
   // --- write the header

@@ -190,10 +190,10 @@ class CentroidalMpc {
   void reset() {
     status_ = MpcStatus::NotSolved;
     last_x0_.setZero();
-    for (auto& x : X_) x.setZero();
-    for (auto& a : acc_) a.setZero();
-    for (auto& u : U_) u = {Force::Zero(), Force::Zero()};
-    for (auto& T : T_) T.setIdentity();
+    for (auto& x : traj_.X) x.setZero();
+    for (auto& a : traj_.acc) a.setZero();
+    for (auto& u : traj_.U) u = {Force::Zero(), Force::Zero()};
+    for (auto& T : traj_.T) T.setIdentity();
     n_ = ni_ = 0;
     snapshot();
   }
@@ -228,7 +228,7 @@ class CentroidalMpc {
       if (pass + 1 == passes) break;
       // next pass: lever arms of M2 about the predicted CoM instead of the reference CoM
       for (int k = 0; k < N; ++k) {
-        lever_[std::size_t(k)] = 0.5 * (X_[std::size_t(k)].template segment<3>(3) + X_[std::size_t(k + 1)].template segment<3>(3));
+        lever_[std::size_t(k)] = 0.5 * (traj_.X[std::size_t(k)].template segment<3>(3) + traj_.X[std::size_t(k + 1)].template segment<3>(3));
       }
     }
     status_ = MpcStatus::Optimal;
@@ -244,13 +244,13 @@ class CentroidalMpc {
   const Qp& qp() const { return qp_; }
 
   /// Predicted state x_k, k = 0 (the measured state) ... N.
-  const MpcState& predictedState(int k) const { return X_[std::size_t(clampStep(k, N))]; }
+  const MpcState& predictedState(int k) const { return traj_.X[std::size_t(clampStep(k, N))]; }
   /// Wrench [n; f] of foot `side` during step k (zero in swing), world axes, about the sole centre.
-  const Force& wrench(int k, int side) const { return U_[std::size_t(clampStep(k, N - 1))][std::size_t(side != 0)]; }
+  const Force& wrench(int k, int side) const { return traj_.U[std::size_t(clampStep(k, N - 1))][std::size_t(side != 0)]; }
   /// CoM about which the lever arms of M2 were taken in step k (in the last pass).
   const Vector3& leverPoint(int k) const { return lever_[std::size_t(clampStep(k, N - 1))]; }
   /// [ω̇; c̈] of the SRB during step k (M2-M3 with u_k; zero in the fallback).
-  const Vector6& acceleration(int k) const { return acc_[std::size_t(clampStep(k, N - 1))]; }
+  const Vector6& acceleration(int k) const { return traj_.acc[std::size_t(clampStep(k, N - 1))]; }
 
   /// Predicted state at time tau >= 0 after the solve (MpcTrajectory::stateAt).
   MpcState stateAt(Scalar tau) const { return traj_.stateAt(tau); }
@@ -269,17 +269,17 @@ class CentroidalMpc {
     const auto U = qp_.x().head(n_);
     Vec<NX * N> X = free_;
     if (n_ > 0) X.noalias() += Gamma_.leftCols(n_) * U;
-    X_[0] = x0_;
+    traj_.X[0] = x0_;
     for (int k = 0; k < N; ++k) {
       const auto kk = std::size_t(k);
-      X_[kk + 1] = X.template segment<NX>(NX * k);
-      acc_[kk].setZero();
-      acc_[kk].template tail<3>() = model.gravity;
+      traj_.X[kk + 1] = X.template segment<NX>(NX * k);
+      traj_.acc[kk].setZero();
+      traj_.acc[kk].template tail<3>() = model.gravity;
       for (int s = 0; s < 2; ++s) {
         const auto ss = std::size_t(s);
         const int o = var_[kk][ss];
-        U_[kk][ss] = o >= 0 ? Force(G_[kk][ss] * U.template segment<6>(o)) : Force::Zero();
-        if (o >= 0) acc_[kk].noalias() += Bc_[kk][ss] * U.template segment<6>(o);
+        traj_.U[kk][ss] = o >= 0 ? Force(G_[kk][ss] * U.template segment<6>(o)) : Force::Zero();
+        if (o >= 0) traj_.acc[kk].noalias() += Bc_[kk][ss] * U.template segment<6>(o);
       }
     }
   }
@@ -308,7 +308,7 @@ class CentroidalMpc {
       const auto kk = std::size_t(k);
       const MpcState& xr = k == 0 ? x0_ : in.x_ref[kk - 1];
       const Matrix3 Rz = rotZ(xr(2));  // linearisation yaw: the reference's
-      T_[kk] = Rz.transpose();
+      traj_.T[kk] = Rz.transpose();
       const Matrix3 Iinv = Rz * Ib_inv * Rz.transpose();
       const int nc = int(in.contact[kk][0]) + int(in.contact[kk][1]);
       uref_[kk].setZero();
@@ -341,7 +341,7 @@ class CentroidalMpc {
         if (o < 0) continue;
         const Mat<6, 6>& B = Bc_[std::size_t(j)][std::size_t(s)];
         auto blk = Gamma_.template block<NX, 6>(NX * j, o);
-        blk.template middleRows<3>(0).noalias() = (0.5 * dt * dt) * T_[std::size_t(j)] * B.template topRows<3>();
+        blk.template middleRows<3>(0).noalias() = (0.5 * dt * dt) * traj_.T[std::size_t(j)] * B.template topRows<3>();
         blk.template middleRows<3>(3) = (0.5 * dt * dt) * B.template bottomRows<3>();
         blk.template middleRows<3>(6) = dt * B.template topRows<3>();
         blk.template middleRows<3>(9) = dt * B.template bottomRows<3>();
@@ -367,7 +367,7 @@ class CentroidalMpc {
   void applyA(int k, const In& in, Out&& out) const {
     const Scalar dt = settings.dt;
     out.template middleRows<3>(0) = in.template middleRows<3>(0);
-    out.template middleRows<3>(0).noalias() += dt * T_[std::size_t(k)] * in.template middleRows<3>(6);
+    out.template middleRows<3>(0).noalias() += dt * traj_.T[std::size_t(k)] * in.template middleRows<3>(6);
     out.template middleRows<3>(3) = in.template middleRows<3>(3) + dt * in.template middleRows<3>(9);
     out.template middleRows<3>(6) = in.template middleRows<3>(6);
     out.template middleRows<3>(9) = in.template middleRows<3>(9);
@@ -432,15 +432,15 @@ class CentroidalMpc {
     const Scalar dt = settings.dt > 0.0 && std::isfinite(settings.dt) ? settings.dt : 0.0;
     const Scalar w = (model.mass > 0.0 && std::isfinite(model.mass) ? model.mass : 0.0) *
                      (model.gravity.allFinite() ? model.gravity.norm() : 0.0);
-    X_[0] = x;
+    traj_.X[0] = x;
     for (int k = 0; k < N; ++k) {
       const auto kk = std::size_t(k);
-      T_[kk] = rotZ(x(2)).transpose();
-      acc_[kk].setZero();
+      traj_.T[kk] = rotZ(x(2)).transpose();
+      traj_.acc[kk].setZero();
       MpcState nx = x;
-      nx.template segment<3>(0) += dt * T_[kk] * x.template segment<3>(6);
+      nx.template segment<3>(0) += dt * traj_.T[kk] * x.template segment<3>(6);
       nx.template segment<3>(3) += dt * x.template segment<3>(9);
-      X_[kk + 1] = nx;
+      traj_.X[kk + 1] = nx;
       // split of m|g|: CoP at the projection of the CoM on the segment between the soles
       const bool cl = in.contact[kk][0], cr = in.contact[kk][1];
       Scalar alpha = cl ? 1.0 : 0.0;  // share of the left foot
@@ -451,20 +451,18 @@ class CentroidalMpc {
         alpha = dd > 1e-12 ? d.template head<2>().dot(cc.template head<2>()) / dd : 0.5;
         alpha = std::isfinite(alpha) ? (alpha < 0.0 ? 0.0 : (alpha > 1.0 ? 1.0 : alpha)) : 0.5;
       }
-      U_[kk][0].setZero();
-      U_[kk][1].setZero();
-      if (cl) U_[kk][0](5) = alpha * w;
-      if (cr) U_[kk][1](5) = (1.0 - alpha) * w;
+      traj_.U[kk][0].setZero();
+      traj_.U[kk][1].setZero();
+      if (cl) traj_.U[kk][0](5) = alpha * w;
+      if (cr) traj_.U[kk][1](5) = (1.0 - alpha) * w;
       x = nx;
     }
     snapshot();
     return status_;
   }
+  /// Completes traj_ (the solve writes its predicted arrays in place) with this solve's step
+  /// length, CoM offset and status.
   void snapshot() {
-    traj_.X = X_;
-    traj_.acc = acc_;
-    traj_.U = U_;
-    traj_.T = T_;
     traj_.dt = settings.dt;
     traj_.com_in_body = model.com_in_body;
     traj_.status = status_;
@@ -475,14 +473,10 @@ class CentroidalMpc {
   Mat<NX * N, kMaxVariables> Gamma_w_ = Mat<NX * N, kMaxVariables>::Zero();
   Vec<NX * N> free_ = Vec<NX * N>::Zero();
   MpcState x0_ = MpcState::Zero(), last_x0_ = MpcState::Zero();
-  std::array<Matrix3, N> T_{};
   std::array<Vector3, N> lever_{};  ///< CoM about which the lever arms of M2 are taken, per step
   std::array<Vector6, N> uref_{};   ///< regularisation target of each foot in contact, per step
   std::array<std::array<Mat<6, 6>, 2>, N> Bc_{}, G_{};  ///< [ω̇; v̇] = Bc y, u = G y
   std::array<std::array<int, 2>, N> var_{};
-  std::array<MpcState, N + 1> X_{};
-  std::array<Vector6, N> acc_{};
-  std::array<std::array<Force, 2>, N> U_{};
   int n_ = 0, ni_ = 0;
   MpcStatus status_ = MpcStatus::NotSolved;
   MpcTrajectory<N> traj_;

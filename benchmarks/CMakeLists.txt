@@ -17,7 +17,8 @@ endforeach()
 if(TARGET bench_rd_vs_fd)
   if(SPWBC_BUILD_EXAMPLES)
     target_link_libraries(bench_rd_vs_fd PRIVATE spwbc_reference_controllers)
-    target_include_directories(bench_rd_vs_fd PRIVATE ${PROJECT_SOURCE_DIR}/examples/sim ${PROJECT_SOURCE_DIR}/examples)
+    target_include_directories(bench_rd_vs_fd PRIVATE ${PROJECT_SOURCE_DIR}/examples/sim ${PROJECT_SOURCE_DIR}/examples
+      ${PROJECT_SOURCE_DIR}/tools)
     target_compile_definitions(bench_rd_vs_fd PRIVATE SPWBC_BIPED_MJCF="${PROJECT_SOURCE_DIR}/models/biped.xml"
       SPWBC_HUMANOID_MJCF="${PROJECT_SOURCE_DIR}/models/humanoid.xml")
   else()

@@ -14,11 +14,19 @@
 //           in order (each in its recorded mode, warm-started from the previous one as in the
 //           simulation), each timed alone; counters n, p50, p99, p999, max [µs], not_ok, degraded
 //           and max_iters
+//   replay_qp  only with --replay=FILE: the HQP solve alone of every recorded tick (its rows filled
+//           untimed by the controller from the recorded state), started from the previous tick's
+//           solve (what the controller pays), in three passes over the recording: the hot start
+//           (the default), the active-set warm start (HqpSettings::hot_start = false) and cold;
+//           counters per phase <phase>[_as|_cold]_p50, _p99, _max [µs] and _iters (mean active-set
+//           changes), hot_levels_pct, n and not_optimal; with --dump_hqp=PREFIX every tick's
+//           problem is also written to PREFIX_<robot>_<RD|FD>.txt (tools/hqp_replay.hpp)
 // Then prints Table V per robot (sizes from the problem types, JDT, QP time, RD speed-up) beside
 // the paper's figures and writes bench_rd_vs_fd.md / .json in the working directory.
 // Run: ./bench_rd_vs_fd --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 //      ./bench_rd_vs_fd --worst_ticks=100000 --benchmark_filter=worst
 //      ./bench_rd_vs_fd --replay=rec.bin --benchmark_filter=replay
+//      ./bench_rd_vs_fd --replay=rec.bin --benchmark_filter=replay_qp --dump_hqp=/tmp/walk
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -38,6 +46,7 @@
 #include "reference_controllers.hpp"  // the six controllers: extern templates, compiled in examples/reference_controllers
 #include "sim_robots.hpp"             // the example's robot table
 #include "spwbc/wbc/hold_references.hpp"
+#include "hqp_replay.hpp"  // tools/: --dump_hqp
 
 using namespace spwbc;
 
@@ -250,6 +259,73 @@ void replayCase(benchmark::State& st, C& c, const std::vector<examples::Recorded
   st.counters["max_iters"] = double(max_iterations);
 }
 
+std::string g_dump_hqp;  // --dump_hqp=PREFIX
+
+template <class C, class D>
+void replayQpCase(benchmark::State& st, C& c, const std::vector<examples::RecordedTick<D>>& rec, const std::string& dump) {
+  using Clock = std::chrono::steady_clock;
+  constexpr int kPasses = 3;  // hot start (the default), active-set warm start, cold
+  std::vector<double> us[kPasses][4];
+  double iters[kPasses][4] = {};
+  long not_optimal = 0, hot_levels = 0, levels = 0;
+  std::FILE* f = dump.empty() ? nullptr : std::fopen(dump.c_str(), "w");
+  auto setHot = [&](bool on) {
+    staticFor<C::NMODES>([&](auto M) { c.template problem<decltype(M)::value>().hqp.settings.hot_start = on; });
+  };
+  // one solve of tick t's HQP in its recorded mode, timed; the problem appended to the dump file
+  auto solve = [&](const examples::RecordedTick<D>& t, int pass) {
+    double time_us = 0;
+    staticFor<C::NMODES>([&](auto M) {
+      if (t.ref.mode != decltype(M)::value) return;
+      auto& h = c.template problem<decltype(M)::value>().hqp;
+      const auto t0 = Clock::now();
+      const qp::QpStatus s = h.solve(pass < 2);
+      time_us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+      not_optimal += s != qp::QpStatus::Optimal;
+      iters[pass][M] += h.totalIterations();
+      if (pass == 0) {
+        hot_levels += h.hotLevels();
+        levels += h.kNumLevels;
+        if (f) tools::writeReplay(f, h);
+      }
+    });
+    return time_us;
+  };
+  for (auto _ : st) {
+    double total = 0;
+    for (int pass = 0; pass < kPasses; ++pass) {
+      setHot(pass == 0);
+      for (const auto& t : rec) {
+        if (t.ref.mode < 0 || t.ref.mode >= C::NMODES) continue;
+        c.prepare(t.q, t.v, t.ref);  // the tick's rows, untimed
+        const double time_us = solve(t, pass);
+        us[pass][t.ref.mode].push_back(time_us);
+        if (pass == 0) total += time_us;
+      }
+    }
+    setHot(true);
+    st.SetIterationTime(total * 1e-6 / double(std::max<std::size_t>(rec.size(), 1)));  // the mean hot solve
+  }
+  if (f) std::fclose(f);
+  using examples::percentile;
+  st.counters["n"] = double(rec.size());
+  st.counters["not_optimal"] = double(not_optimal);
+  st.counters["hot_levels_pct"] = 100.0 * double(hot_levels) / double(std::max(levels, 1L));
+  const char* pass_names[kPasses] = {"", "_as", "_cold"};
+  for (int m = 0; m < C::NMODES && m < 4; ++m) {
+    if (us[0][m].empty()) continue;
+    const std::string p = kModeNames[m];
+    st.counters[p + "_n"] = double(us[0][m].size());
+    for (int pass = 0; pass < kPasses; ++pass) {
+      const std::string q = p + pass_names[pass];
+      st.counters[q + "_p50"] = percentile(us[pass][m], 0.5);
+      st.counters[q + "_p99"] = percentile(us[pass][m], 0.99);
+      st.counters[q + "_max"] = percentile(us[pass][m], 1.0);
+      st.counters[q + "_iters"] = iters[pass][m] / double(us[pass][m].size());
+    }
+  }
+}
+
 // Collects the median of every case for the Table V printout.
 class TableReporter : public benchmark::ConsoleReporter {
  public:
@@ -316,6 +392,14 @@ void registerRobot(const std::string& robot, B& (*get)()) {
       replay("RD", +[](B& b) -> RdC* { return b.rd.get(); });
       replay("FD", +[](B& b) -> FdC* { return b.fd.get(); });
       replay("DMC", +[](B& b) -> DmcC* { return b.dmc.get(); });
+      auto replay_qp = [&](const std::string& f, auto ctrl) {
+        const std::string dump = g_dump_hqp.empty() ? "" : g_dump_hqp + "_" + robot + "_" + f + ".txt";
+        benchmark::RegisterBenchmark((robot + "/" + f + "/replay_qp").c_str(), [ctrl, get, dump](benchmark::State& st) {
+          replayQpCase(st, *ctrl(get()), rec, dump);
+        })->UseManualTime()->Iterations(1)->Unit(benchmark::kMicrosecond);
+      };
+      replay_qp("RD", +[](B& b) -> RdC* { return b.rd.get(); });
+      replay_qp("FD", +[](B& b) -> FdC* { return b.fd.get(); });
     }
   }
   benchmark::RegisterBenchmark((robot + "/FD/jdt").c_str(), [get](benchmark::State& st) { jdtCase(st, get()); })
@@ -372,11 +456,12 @@ HumanoidBench& humanoid() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  // --worst_ticks=N and --replay=FILE: ours, removed before Google Benchmark parses the rest
+  // --worst_ticks=N, --replay=FILE and --dump_hqp=PREFIX: ours, removed before Google Benchmark parses the rest
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a.rfind("--worst_ticks=", 0) == 0) g_worst_ticks = std::atol(a.c_str() + 14);
     else if (a.rfind("--replay=", 0) == 0) g_replay = a.substr(9);
+    else if (a.rfind("--dump_hqp=", 0) == 0) g_dump_hqp = a.substr(11);
     else continue;
     for (int j = i; j + 1 < argc; ++j) argv[j] = argv[j + 1];
     --argc;

@@ -82,26 +82,29 @@ inline void readVector(std::istream& in, Eigen::VectorXd& v, int n) {
 }
 }  // namespace detail
 
-/// Writes the problem data currently held by an spwbc::qp::Hqp (after a solve) to `path`.
+/// Appends the problem data currently held by an spwbc::qp::Hqp (after a solve) to an open file;
+/// a file may hold a sequence of problems (consecutive ticks), read back by readReplaySequence.
 template <class Hqp>
-bool writeReplay(const char* path, const Hqp& h) {
-  std::FILE* f = std::fopen(path, "w");
-  if (!f) return false;
+bool writeReplay(std::FILE* f, const Hqp& h) {
   std::fprintf(f, "spwbc-hqp 1\nvariables %d levels %d\n", Hqp::kNumVariables, Hqp::kNumLevels);
   detail::putLevels(f, h, std::make_index_sequence<std::size_t(Hqp::kNumLevels)>{});
   detail::putMatrix(f, "lb", h.lb.transpose());
   detail::putMatrix(f, "ub", h.ub.transpose());
   detail::putMatrix(f, "solution", h.solution().transpose());
-  return std::fclose(f) == 0;
+  return std::ferror(f) == 0;
 }
 
-/// Reads a replay file; false on a malformed file.
-inline bool readReplay(const char* path, ReplayProblem& p) {
-  std::ifstream file(path);
-  if (!file) return false;
-  std::stringstream in;
-  for (std::string line; std::getline(file, line);)
-    if (line.empty() || line[0] != '#') in << line << '\n';
+/// Writes the problem data currently held by an spwbc::qp::Hqp (after a solve) to `path`.
+template <class Hqp>
+bool writeReplay(const char* path, const Hqp& h) {
+  std::FILE* f = std::fopen(path, "w");
+  if (!f) return false;
+  const bool ok = writeReplay(f, h);
+  return std::fclose(f) == 0 && ok;
+}
+
+namespace detail {
+inline bool readProblem(std::istream& in, ReplayProblem& p) {
   int version = 0, nl = 0;
   if (!detail::expect(in, "spwbc-hqp") || !(in >> version) || version != 1) return false;
   if (!detail::expect(in, "variables") || !(in >> p.nv) || !detail::expect(in, "levels") || !(in >> nl)) return false;
@@ -112,7 +115,6 @@ inline bool readReplay(const char* path, ReplayProblem& p) {
         !detail::expect(in, "ineq") || !(in >> ni))
       return false;
     auto& L = p.levels[std::size_t(i)];
-    Eigen::MatrixXd tmp;
     if (!detail::expect(in, "A")) return false;
     detail::readMatrix(in, L.A, ne, p.nv);
     if (!detail::expect(in, "b")) return false;
@@ -131,6 +133,33 @@ inline bool readReplay(const char* path, ReplayProblem& p) {
   if (!detail::expect(in, "solution")) return false;
   detail::readVector(in, p.solution, p.nv);
   return bool(in) || in.eof();
+}
+
+inline bool uncommented(const char* path, std::stringstream& in) {
+  std::ifstream file(path);
+  if (!file) return false;
+  for (std::string line; std::getline(file, line);)
+    if (line.empty() || line[0] != '#') in << line << '\n';
+  return true;
+}
+}  // namespace detail
+
+/// Reads a replay file (its first problem); false on a malformed file.
+inline bool readReplay(const char* path, ReplayProblem& p) {
+  std::stringstream in;
+  return detail::uncommented(path, in) && detail::readProblem(in, p);
+}
+
+/// Reads every problem of a replay file written problem after problem; false on a malformed one.
+inline bool readReplaySequence(const char* path, std::vector<ReplayProblem>& seq) {
+  std::stringstream in;
+  if (!detail::uncommented(path, in)) return false;
+  seq.clear();
+  while (in >> std::ws, !in.eof()) {
+    seq.emplace_back();
+    if (!detail::readProblem(in, seq.back())) return false;
+  }
+  return true;
 }
 
 }  // namespace spwbc::tools

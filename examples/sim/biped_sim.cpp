@@ -80,6 +80,7 @@ struct Options {
   Scalar duration = -1;  // < 0: the whole schedule
   bool disturbances = true;
   bool quick = false;
+  bool hqp_active_set = false;  // --hqp-active-set: the HQP without its hot start
   bool ground_truth = false;  // run the controllers on the simulator's base state instead of the EKF's
   bool world_reference = false;  // hold the pelvis reference fixed in the world instead of over the feet
   Scalar body_gains[4] = {60, 15, 150, 25};  // kp_lin, kd_lin, kp_ang, kd_ang of eq. 18
@@ -93,7 +94,7 @@ struct Options {
   Scalar walk_height_offset = -0.03;  // [m] CoM height command relative to the start pose (docs/locomotion.md)
   Scalar wrench_weight = -1;      // weight of the contact-wrench task (< 0: the task's default)
   Scalar loop_force_weight = -1;  // weight of the loop-force minimisation (< 0: the task's default)
-  Scalar lift_height = 0.04;      // [m] swing apex (h of S2; the library's default is 0.08)
+  Scalar lift_height = 0.041;     // [m] swing apex (h of S2; the library's default is 0.08; docs/locomotion.md)
   Scalar walk_timing[2] = {-1, -1};  // walk gait period, stance [s] (< 0: GaitSettings' default)
   Scalar compute_delay = 0;       // > 0: each tick's command takes effect after its measured tick time × this factor
   int mpc_latency = 0;            // > 0: the MPC solved off the control tick, its solution used this many ticks later
@@ -301,6 +302,7 @@ bool parse(int argc, char** argv, Options& o) {
     else if (a == "--contact-height") o.contact_height = std::atof(next("metres"));
     else if (a == "--lift-height") o.lift_height = std::atof(next("metres"));
     else if (a == "--compute-delay") o.compute_delay = std::atof(next("factor"));
+    else if (a == "--hqp-active-set") o.hqp_active_set = true;
     else if (a == "--mpc-latency") o.mpc_latency = std::atoi(next("ticks"));
     else if (a == "--swing-pd") {
       if (std::sscanf(next("KP,KD"), "%lf,%lf", &o.swing_pd[0], &o.swing_pd[1]) != 2) return false;
@@ -320,7 +322,7 @@ bool parse(int argc, char** argv, Options& o) {
                 "          [--ground-truth] [--check-estimate] [--ground-prior SIGMA] [--roll-gate W] [--world-reference] [--record FILE]\n"
                 "          [--walk] [--walk-speed V] [--yaw-rate W] [--lift-height H] [--walk-timing T,TST] [--walk-height DZ]\n"
                 "          [--swing-gains KP_LIN,KD_LIN,KP_ANG,KD_ANG] [--wrench-weight W] [--loop-force-weight W]\n"
-                "          [--contact-height H] [--compute-delay F] [--mpc-latency TICKS] [--swing-pd KP,KD]\n"
+                "          [--contact-height H] [--compute-delay F] [--mpc-latency TICKS] [--swing-pd KP,KD] [--hqp-active-set]\n"
                 "          [--drop-height M] [--body-gains KP_LIN,KD_LIN,KP_ANG,KD_ANG] [--floor-friction MU]\n"
                 "          [--render DIR] [--render-fps F]");
       std::exit(0);
@@ -423,6 +425,7 @@ int run(const Options& opt) {
   roll_gate.max_rate = opt.roll_gate;
 
   auto ctrl = sim::makeController<R>(opt.controller.c_str(), model, loops, params);
+  if (ctrl && opt.hqp_active_set) ctrl->setHqpHotStart(false);
   if (!ctrl) {
     std::fprintf(stderr, "controller %s for %s not compiled in\n", opt.controller.c_str(), R::name);
     return 2;

@@ -26,6 +26,8 @@ class SimController {
   /// Weights of the contact-wrench task (eq. 19) and of the loop-force minimisation within their
   /// level (negative: unchanged).
   virtual void setLevel2Weights(Scalar wrench, Scalar loop_force) = 0;
+  /// HqpSettings::hot_start of every contact mode's HQP (false: the active-set warm start only).
+  virtual void setHqpHotStart(bool on) = 0;
   /// One controller tick (wbc::Wbc::tick).
   virtual wbc::WbcStatus tick(const Vec<D::Tree::NQ>& q, const Vec<D::Tree::NV>& v, const Refs& ref, Output& out) = 0;
   /// Smallest friction-pyramid coefficient λ_c of the last tick's solution (≥ 0 by the QP's
@@ -52,6 +54,11 @@ class SimControllerOf final : public SimController<typename Ctrl::Description> {
   }
   void setLevel2Weights(Scalar wrench, Scalar loop_force) override {
     std::apply([&](auto&... t) { (setWeight(t, wrench, loop_force), ...); }, wbc_->tasks());
+  }
+  void setHqpHotStart(bool on) override {
+    [&]<int... M>(std::integer_sequence<int, M...>) {
+      ((wbc_->template problem<M>().hqp.settings.hot_start = on), ...);
+    }(std::make_integer_sequence<int, D::Modes::N>{});
   }
   wbc::WbcStatus tick(const Vec<D::Tree::NQ>& q, const Vec<D::Tree::NV>& v, const typename Ctrl::Refs& ref,
                       typename Ctrl::Output& out) override {

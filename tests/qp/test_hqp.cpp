@@ -204,33 +204,62 @@ TEST(Hqp, HierarchyProperties) {
   }
 }
 
+// Warm starts along slowly varying sequences give the cold solution. The active-set warm start
+// (hot_start = false) follows the cold active-set QP closely. The hot start (working_set_lsq.hpp)
+// accepts the previous working set when no inactive row is violated beyond the QP's
+// feasibility_tol (1e-9 relative), where the cold QP may have made such a row active: with the
+// default tolerance the two differ by that tolerance (amplified at eps = 1e-8 along directions
+// only eps fixes), with feasibility_tol = 1e-13 by roundoff.
 TEST(Hqp, WarmStartGivesColdSolution) {
-  std::mt19937 rng(spwbc::test::kSeed + 30);
-  std::normal_distribution<double> nd(0.0, 1e-3);
-  static H3 warm, cold;
-  spwbc::test::WorstError worst("Hqp |xi_warm - xi_cold| (perturbed sequence)");
-  long it_warm = 0, it_cold = 0;
-  for (int seq = 0; seq < 100; ++seq) {
-    randomHqp(cold, rng, {});
-    warm.reset();
-    for (int step = 0; step < 10; ++step) {
-      if (step > 0) {  // slowly varying problem, as in a control loop
-        cold.level<0>().b += Eigen::VectorXd::NullaryExpr(4, [&] { return nd(rng); });
-        cold.level<1>().b += Eigen::VectorXd::NullaryExpr(3, [&] { return nd(rng); });
-        cold.level<0>().lo.array() += nd(rng);
+  struct Case {
+    bool hot;
+    double eps, ftol, bound;
+    const char* name;
+  };
+  // bounds ~10x the measured worst (2.8e-10, 1.3e-8, 8.6e-11, 4.9e-12)
+  for (const Case c : {Case{false, 1e-8, 1e-9, 3e-9, "Hqp |xi_warm - xi_cold| (active-set warm start)"},
+                       Case{true, 1e-8, 1e-9, 1.5e-7, "Hqp |xi_hot - xi_cold| (hot start, eps 1e-8)"},
+                       Case{true, 1e-8, 1e-13, 1e-9, "Hqp |xi_hot - xi_cold| (hot, eps 1e-8, ftol 1e-13)"},
+                       Case{true, 1e-4, 1e-13, 5e-11, "Hqp |xi_hot - xi_cold| (hot, eps 1e-4, ftol 1e-13)"}}) {
+    std::mt19937 rng(spwbc::test::kSeed + 30);
+    std::normal_distribution<double> nd(0.0, 1e-3);
+    static H3 warm, cold;
+    warm.settings.hot_start = c.hot;
+    warm.settings.qp.feasibility_tol = cold.settings.qp.feasibility_tol = c.ftol;
+    warm.settings.regularization = cold.settings.regularization = c.eps;
+    spwbc::test::WorstError worst(c.name);
+    long it_warm = 0, it_cold = 0, hot_levels = 0, levels = 0;
+    for (int seq = 0; seq < 100; ++seq) {
+      randomHqp(cold, rng, {});
+      cold.settings.regularization = c.eps;
+      warm.reset();
+      for (int step = 0; step < 10; ++step) {
+        if (step > 0) {  // slowly varying problem, as in a control loop
+          cold.level<0>().b += Eigen::VectorXd::NullaryExpr(4, [&] { return nd(rng); });
+          cold.level<1>().b += Eigen::VectorXd::NullaryExpr(3, [&] { return nd(rng); });
+          cold.level<0>().lo.array() += nd(rng);
+        }
+        copyProblem(warm, cold);
+        ASSERT_EQ(cold.solve(false), QpStatus::Optimal);
+        ASSERT_EQ(warm.solve(true), QpStatus::Optimal);
+        if (step > 0) {
+          it_warm += warm.totalIterations();
+          it_cold += cold.totalIterations();
+          hot_levels += warm.hotLevels();
+          levels += H3::kNumLevels;
+        }
+        worst.add((warm.solution() - cold.solution()).norm());
       }
-      copyProblem(warm, cold);
-      ASSERT_EQ(cold.solve(false), QpStatus::Optimal);
-      ASSERT_EQ(warm.solve(true), QpStatus::Optimal);
-      if (step > 0) {
-        it_warm += warm.totalIterations();
-        it_cold += cold.totalIterations();
-      }
-      worst.add((warm.solution() - cold.solution()).norm());
     }
+    EXPECT_LT(worst.value(), c.bound);
+    if (c.hot) {
+      EXPECT_GT(hot_levels, levels / 2);  // the hot start does the work on most levels
+    } else {
+      EXPECT_EQ(hot_levels, 0);
+    }
+    std::printf("[ info     ] %s: active-set changes after the first step: cold %ld, warm %ld; hot levels %ld of %ld\n",
+                c.name, it_cold, it_warm, hot_levels, levels);
   }
-  EXPECT_LT(worst.value(), 1e-9);
-  std::printf("[ info     ] active-set changes after the first step: cold %ld, warm %ld\n", it_cold, it_warm);
 }
 
 TEST(Hqp, NonFiniteInputGivesStatusNotNaN) {

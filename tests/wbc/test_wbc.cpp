@@ -62,6 +62,30 @@ void randomStates(WbcFixture& f, Ctrl& ctrl, const char* name, WorstError (&err)
     for (int i = 0; i < ds.NF; ++i) EXPECT_GE(ds.lambda_c[i], -1e-8) << name;
   }
 }
+/// The ticks of tests/wbc/data_walk_single_support.txt (the fields of examples::recordFields).
+struct WalkTick {
+  Vec<39> q;
+  Vec<34> v;
+  BipedReferences ref;
+};
+std::vector<WalkTick> walkSingleSupportTicks() {
+  std::vector<WalkTick> ticks;
+  std::ifstream in(std::string(SPWBC_SOURCE_DIR) + "/tests/wbc/data_walk_single_support.txt");
+  std::string line;
+  std::getline(in, line);  // comment
+  while (std::getline(in, line)) {
+    std::istringstream ls(line);
+    WalkTick t;
+    double mode = 0;
+    examples::recordFields(mode, t.q, t.v, t.ref, [&](double* p, int k) {
+      for (int i = 0; i < k; ++i) ls >> p[i];
+    });
+    if (ls.fail()) return {};
+    t.ref.mode = int(mode);
+    ticks.push_back(t);
+  }
+  return ticks;
+}
 }  // namespace
 
 TEST(Wbc, FdSatisfiesTheFullEquationsOfMotionAndLoopConstraints) {
@@ -163,26 +187,17 @@ TEST(Wbc, RdSwingLegTracksAsWellAsFd) {
   static WbcFixture f;
   static BipedRdWbc rd(f.model, f.loops, f.params);
   static BipedFdWbc fd(f.model, f.loops, f.params);
-  std::ifstream in(std::string(SPWBC_SOURCE_DIR) + "/tests/wbc/data_walk_single_support.txt");
-  ASSERT_TRUE(in.good());
-  std::string line;
-  std::getline(in, line);  // comment
+  const auto ticks = walkSingleSupportTicks();
+  ASSERT_EQ(ticks.size(), 10u);
   const auto& gains = rd.task<wbc::OpenContactTracking>().gains;
   const int swing = BipedFrames::sole[1], foot = BipedBodies::foot[1];
   const SE3& X = f.params.frame_placement[std::size_t(swing)];
   WorstError e_rd("RD swing-sole residual (walking, LS) [m/s², rad/s²]"), e_fd("FD swing-sole residual (walking, LS)");
   int n = 0;
-  while (std::getline(in, line)) {
-    std::istringstream ls(line);
-    Vec<39> q;
-    Vec<34> v;
-    BipedReferences ref;
-    double mode = 0;
-    examples::recordFields(mode, q, v, ref, [&](double* p, int k) {
-      for (int i = 0; i < k; ++i) ls >> p[i];
-    });
-    ASSERT_FALSE(ls.fail());
-    ref.mode = int(mode);
+  for (const WalkTick& t : ticks) {
+    const Vec<39>& q = t.q;
+    const Vec<34>& v = t.v;
+    const BipedReferences& ref = t.ref;
     ASSERT_EQ(ref.mode, int(ContactPhase::LS));
     WbcOutput o_rd, o_fd;
     ASSERT_EQ(rd.tick(q, v, ref, o_rd), wbc::WbcStatus::Ok);
@@ -203,6 +218,57 @@ TEST(Wbc, RdSwingLegTracksAsWellAsFd) {
     ++n;
   }
   EXPECT_EQ(n, 10);
+}
+
+TEST(Wbc, HotStartAgreesWithTheActiveSetQpOnConsecutiveTicks) {
+  // The HQP's hot start (HqpSettings::hot_start, qp/working_set_lsq.hpp) against the active-set
+  // warm start on the same consecutive ticks: the recorded first swing of a walk
+  // (data_walk_single_support.txt), each tick followed by 9 ticks whose joint speeds drift by
+  // 1e-3 rad/s per tick, as between control ticks. Asserted on the QP's unclamped torques and on
+  // every level's task residual ||A_i xi - b_i||, the quantities the hierarchy fixes.
+  static WbcFixture f;
+  static BipedRdWbc rd_hot(f.model, f.loops, f.params), rd_as(f.model, f.loops, f.params);
+  static BipedFdWbc fd_hot(f.model, f.loops, f.params), fd_as(f.model, f.loops, f.params);
+  staticFor<4>([&](auto M) {
+    rd_as.problem<decltype(M)::value>().hqp.settings.hot_start = false;
+    fd_as.problem<decltype(M)::value>().hqp.settings.hot_start = false;
+  });
+  WorstError tau_rd("RD hot vs active-set start: |tau| [N m]"), tau_fd("FD hot vs active-set start: |tau| [N m]");
+  WorstError task("hot vs active-set start: level task residual (relative)");
+  long hot = 0, levels = 0;
+  auto compare = [&](auto& a, auto& b, const Vec<39>& q, const Vec<34>& v, const BipedReferences& ref, WorstError& e) {
+    WbcOutput oa, ob;
+    ASSERT_EQ(a.tick(q, v, ref, oa), wbc::WbcStatus::Ok);
+    ASSERT_EQ(b.tick(q, v, ref, ob), wbc::WbcStatus::Ok);
+    e.add((oa.tau_unclamped - ob.tau_unclamped).lpNorm<Eigen::Infinity>());
+    const auto& ha = a.template problem<1>().hqp;
+    const auto& hb = b.template problem<1>().hqp;
+    hot += ha.hotLevels();
+    levels += ha.kNumLevels;
+    EXPECT_EQ(hb.hotLevels(), 0);
+    staticFor<std::decay_t<decltype(ha)>::kNumLevels>([&](auto L) {
+      const auto& la = ha.template level<decltype(L)::value>();
+      const auto& lb = hb.template level<decltype(L)::value>();
+      const Scalar ra = (la.A * ha.solution() - la.b).norm(), rb = (lb.A * hb.solution() - lb.b).norm();
+      task.add(std::fabs(ra - rb) / std::max<Scalar>(1.0, rb));
+    });
+  };
+  for (const WalkTick& t : walkSingleSupportTicks()) {
+    for (int step = 0; step < 10; ++step) {
+      Vec<34> vk = t.v;
+      vk.tail(28).array() += 1e-3 * step;
+      compare(rd_hot, rd_as, t.q, vk, t.ref, tau_rd);
+      compare(fd_hot, fd_as, t.q, vk, t.ref, tau_fd);
+    }
+  }
+  EXPECT_EQ(levels, 10L * 10 * 2 * 3);
+  // measured (Release): RD 4.7e-9, FD 7.0e-9 N m; task residuals 5.0e-10 relative; 574 of 600
+  // levels hot; bounds ~10x
+  EXPECT_LT(tau_rd.value(), 5e-8);
+  EXPECT_LT(tau_fd.value(), 7e-8);
+  EXPECT_LT(task.value(), 5e-9);
+  EXPECT_GT(hot, levels / 2);  // most levels are solved by the hot start
+  std::printf("[ info     ] hot start solved %ld of %ld levels\n", hot, levels);
 }
 
 TEST(Wbc, QuasiStaticStandingMatchesHandComputation) {

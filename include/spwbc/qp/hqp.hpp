@@ -40,6 +40,7 @@
 #include <spwbc/qp/dense_qp.hpp>
 #include <spwbc/qp/status.hpp>
 #include <spwbc/qp/storage.hpp>
+#include <spwbc/qp/working_set_lsq.hpp>
 
 #include <Eigen/Core>
 #include <Eigen/Householder>
@@ -103,6 +104,11 @@ struct HqpSettings {
   /// Budget of active-set changes of one solve() over all levels (each level also has
   /// qp.max_iterations); reaching either gives QpStatus::MaxIterations at that level.
   int max_total_iterations = 2000;
+  /// Hot start (solve(true) only): each level first solves its QP with the previous call's
+  /// working set as equalities (working_set_lsq.hpp) and keeps that solution when it passes the
+  /// level QP's KKT check at qp.kkt_tol; otherwise (or with false) the level runs the warm-started
+  /// active-set QP.
+  bool hot_start = true;
   QpSettings qp;                 ///< settings of every level QP
 };
 
@@ -129,8 +135,15 @@ class HqpCore {
   DenseQpCore* qp = nullptr;
   QpSettings* qp_settings = nullptr;  ///< the level QP's settings (budget set per level)
   const HqpSettings* settings = nullptr;
+  // hot start (working_set_lsq.hpp): objective rows M, m; solution, multipliers, scratch
+  WorkingSetLsq* lsq = nullptr;
+  MatView Mw;
+  double *mvec = nullptr, *zhot = nullptr, *uhot = nullptr, *ehot = nullptr, *rd = nullptr, *ab = nullptr;
+  int *free_idx = nullptr, *act_row = nullptr;
+  Side *act_side = nullptr, *row_side = nullptr, *fixed_side = nullptr;
 
   int k_ = 0;
+  int hot_levels_ = 0;
   bool z_identity_ = true;
   QpStatus status_ = QpStatus::NotSolved;
   int failed_level_ = -1;
@@ -142,6 +155,7 @@ class HqpCore {
     status_ = QpStatus::Optimal;
     failed_level_ = -1;
     total_iterations_ = 0;
+    hot_levels_ = 0;
     std::fill_n(xi, nv, 0.0);
     for (int j = 0; j < nv; ++j) {
       if (std::isnan(lb[j]) || std::isnan(ub[j])) return finish(QpStatus::NonFiniteInput, 0);
@@ -241,21 +255,6 @@ class HqpCore {
       MatMap Hm = q.H.map(), Cm = q.C.map();
       VecMap g = vmap(q.g, nq);
       q.setDimensions(nq, 0, q.cap_i);
-      // Hessian [B^T B + eps I, 0; 0, I], gradient [-B^T c; 0]
-      if (me > 0) {
-        Hm.topLeftCorner(k, k).noalias() = Bm.topLeftCorner(me, k).transpose() * Bm.topLeftCorner(me, k);
-        g.head(k).noalias() = -Bm.topLeftCorner(me, k).transpose() * vmap(c, me);
-      } else {
-        Hm.topLeftCorner(k, k).setZero();
-        g.head(k).setZero();
-      }
-      Hm.topLeftCorner(k, k).diagonal().array() += settings->regularization;
-      if (mi > 0) {
-        Hm.block(k, 0, mi, k).setZero();
-        Hm.block(0, k, k, mi).setZero();
-        Hm.block(k, k, mi, mi).setIdentity();
-        g.segment(k, mi).setZero();
-      }
       // Rows: hard rows of higher levels, then bounds (levels with Z != I), then own soft rows.
       int row = 0;
       for (int j = 0; j < I; ++j) appendHardRowsCompact(levels[j], k, row);
@@ -302,46 +301,67 @@ class HqpCore {
         Cm.block(hard_rows, k, mi, mi).setIdentity();
       }
       q.setDimensions(nq, 0, row);
-      q.setIdentityTail(mi);
-      // Cholesky factor of B^T B + eps I from the QR of [B; sqrt(eps) I] (conditioning of B, not
-      // of B^T B: rank-deficient tasks are handled by the factorisation, eps only breaks ties).
-      q.factorLeastSquares(B, me, settings->regularization);
-      // Iteration budget: per level (qp.max_iterations) and per solve (max_total_iterations).
-      const int left = settings->max_total_iterations - total_iterations_;
-      qp_settings->max_iterations = std::min(settings->qp.max_iterations, left);
-
-      QpStatus st;
       Side* mine = levelWs(I);
-      if (warm) {
-        std::fill_n(q.warm_ineq, q.cap_i, Side::Inactive);
-        std::fill_n(q.warm_bound, q.cap_n, Side::Inactive);
-        for (int r = 0; r < row; ++r) q.warm_ineq[r] = mine[row_id[r]];
-        if (z_identity_) {
-          for (int v = 0; v < nv; ++v) q.warm_bound[v] = mine[sum_ineq + v];
-        }
-        st = q.solve(true);
+      QpStatus st = QpStatus::Optimal;
+      const bool hot = warm && settings->hot_start && hotSolve(k, me, hard_rows, row, mine);
+      if (hot) {
+        ++hot_levels_;
+        res.iterations = 0;
       } else {
-        st = q.solve(false);
-      }
-      // Remember the working set keyed by (level, row) / bound index.
-      std::fill_n(mine, sum_ineq + nv, Side::Inactive);
-      for (int r = 0; r < row; ++r) mine[row_id[r]] = q.ws_ineq[r];
-      if (z_identity_) {
-        for (int v = 0; v < nv; ++v) mine[sum_ineq + v] = q.ws_bound[v];
+        // Hessian [B^T B + eps I, 0; 0, I], gradient [-B^T c; 0]
+        if (me > 0) {
+          Hm.topLeftCorner(k, k).noalias() = Bm.topLeftCorner(me, k).transpose() * Bm.topLeftCorner(me, k);
+          g.head(k).noalias() = -Bm.topLeftCorner(me, k).transpose() * vmap(c, me);
+        } else {
+          Hm.topLeftCorner(k, k).setZero();
+          g.head(k).setZero();
+        }
+        Hm.topLeftCorner(k, k).diagonal().array() += settings->regularization;
+        if (mi > 0) {
+          Hm.block(k, 0, mi, k).setZero();
+          Hm.block(0, k, k, mi).setZero();
+          Hm.block(k, k, mi, mi).setIdentity();
+          g.segment(k, mi).setZero();
+        }
+        q.setIdentityTail(mi);
+        // Cholesky factor of B^T B + eps I from the QR of [B; sqrt(eps) I] (conditioning of B, not
+        // of B^T B: rank-deficient tasks are handled by the factorisation, eps only breaks ties).
+        q.factorLeastSquares(B, me, settings->regularization);
+        // Iteration budget: per level (qp.max_iterations) and per solve (max_total_iterations).
+        const int left = settings->max_total_iterations - total_iterations_;
+        qp_settings->max_iterations = std::min(settings->qp.max_iterations, left);
+        if (warm) {
+          std::fill_n(q.warm_ineq, q.cap_i, Side::Inactive);
+          std::fill_n(q.warm_bound, q.cap_n, Side::Inactive);
+          for (int r = 0; r < row; ++r) q.warm_ineq[r] = mine[row_id[r]];
+          if (z_identity_) {
+            for (int v = 0; v < nv; ++v) q.warm_bound[v] = mine[sum_ineq + v];
+          }
+          st = q.solve(true);
+        } else {
+          st = q.solve(false);
+        }
+        // Remember the working set keyed by (level, row) / bound index.
+        std::fill_n(mine, sum_ineq + nv, Side::Inactive);
+        for (int r = 0; r < row; ++r) mine[row_id[r]] = q.ws_ineq[r];
+        if (z_identity_) {
+          for (int v = 0; v < nv; ++v) mine[sum_ineq + v] = q.ws_bound[v];
+        }
+        res.iterations = q.iterations_;
+        total_iterations_ += q.iterations_;
       }
       res.status = st;
-      res.iterations = q.iterations_;
-      total_iterations_ += q.iterations_;
       if (st != QpStatus::Optimal) {
         finish(st, I);
         return false;
       }
       // xi* += Z z
+      const double* zsol = hot ? zhot : q.x;
       if (k > 0) {
         if (z_identity_) {
-          xv += vmap(q.x, nv);
+          xv += vmap(const_cast<double*>(zsol), nv);
         } else {
-          xv.noalias() += Zm.leftCols(k) * vmap(q.x, k);
+          xv.noalias() += Zm.leftCols(k) * vmap(const_cast<double*>(zsol), k);
         }
       }
     } else {
@@ -359,16 +379,158 @@ class HqpCore {
     // Null space update N_i = N_{i-1} null(A_i N_{i-1}) by pivoted Householder QR of B^T.
     if (me > 0) {
       if (I + 1 < num_levels && k > 0) {
-        if (z_identity_) {
-          Z.map().setIdentity();
-          z_identity_ = false;
-        }
-        const int rank = nullspaceUpdate(me, k);
+        const bool was_identity = z_identity_;
+        z_identity_ = false;  // Z is written by nullspaceUpdate (from the identity when it was one)
+        const int rank = nullspaceUpdate(me, k, was_identity);
         res.rank = rank;
         k_ = k - rank;
       }  // the last level's rank is not needed (and not computed: rank stays 0)
     }
     res.nullspace_dim = k_;
+    return true;
+  }
+
+  // Hot start of one level (HqpSettings::hot_start): the level QP (rows [0, hard_rows) hard,
+  // [hard_rows, row) own soft rows with slacks, simple bounds while Z = I) solved with the
+  // previous call's working set `mine` as equalities (working_set_lsq.hpp: active hard rows and
+  // bounds as constraints, active soft rows' slacks eliminated into the objective), then accepted
+  // only if it passes the KKT check of the level QP with the dense QP's scales (docs/qp.md):
+  // every row and bound feasible (active ones tight), stationarity on the free variables, and
+  // multipliers of the right sign, i.e. active soft rows violated on their side (slack sign),
+  // hard rows and bounds with u >= 0. On success z is in zhot and `mine` is kept; otherwise
+  // false and the caller runs the active-set QP.
+  bool hotSolve(int k, int me, int hard_rows, int row, Side* mine) {
+    DenseQpCore& q = *qp;
+    const MatMap Cm = q.C.map(), Bm = B.map();
+    MatMap Mm = Mw.map();
+    const double eps = settings->regularization, tol = settings->qp.kkt_tol;
+    // Fixed variables (active simple bounds, Z = I only) and free ones.
+    int nf = 0;
+    for (int v = 0; v < k; ++v) {
+      Side s = z_identity_ ? mine[sum_ineq + v] : Side::Inactive;
+      zhot[v] = 0.0;
+      if (s == Side::Lower && q.lb[v] > -kInf) {
+        zhot[v] = q.lb[v];
+      } else if (s == Side::Upper && q.ub[v] < kInf) {
+        zhot[v] = q.ub[v];
+      } else {
+        s = Side::Inactive;
+        free_idx[nf++] = v;
+      }
+      fixed_side[v] = s;
+    }
+    // Active hard rows (oriented: n^T z >= e) and the objective rows [B; active soft rows].
+    int qa = 0, nr = me;
+    if (me > 0) {
+      Mm.topLeftCorner(me, k) = Bm.topLeftCorner(me, k);
+      std::copy_n(c, me, mvec);
+    }
+    for (int r = 0; r < row; ++r) {
+      Side s = mine[row_id[r]];
+      if ((s == Side::Lower && !(q.lo[r] > -kInf)) || (s == Side::Upper && !(q.hi[r] < kInf))) s = Side::Inactive;
+      row_side[r] = s;
+      if (s == Side::Inactive) continue;
+      if (r < hard_rows) {
+        if (qa >= k) return false;  // more active rows than variables: a dependent working set
+        act_row[qa] = r;
+        act_side[qa] = s;
+        ehot[qa] = s == Side::Lower ? q.lo[r] : -q.hi[r];
+        ++qa;
+      } else {
+        if (nr >= lsq->cap_r) return false;
+        Mm.row(nr).head(k) = Cm.row(r).head(k);
+        mvec[nr] = s == Side::Lower ? q.lo[r] : q.hi[r];
+        ++nr;
+      }
+    }
+    auto normal = [&](int a, int j) { return (act_side[a] == Side::Upper ? -1.0 : 1.0) * Cm(act_row[a], j); };
+    if (!lsq->solve(Mm, mvec, nr, k, normal, ehot, qa, free_idx, nf, eps, zhot, uhot)) return false;
+    // Stationarity: rd = g - N u (g = M^T (M z - m) + eps z), its scale
+    // max(1, || |M|^T (|M||z| + |m|) + eps |z| + |N||u| ||_inf), and the bound multipliers.
+    const double* g = lsq->gradient();
+    double* t = rd + k;  // nr entries: |M||z| + |m|
+    for (int i = 0; i < nr; ++i) t[i] = std::fabs(mvec[i]);
+    for (int j = 0; j < k; ++j) {
+      rd[j] = g[j];
+      const double zj = std::fabs(zhot[j]);
+      for (int i = 0; i < nr; ++i) t[i] += std::fabs(Mm(i, j)) * zj;
+    }
+    for (int j = 0; j < k; ++j) {
+      double acc = eps * std::fabs(zhot[j]);
+      for (int i = 0; i < nr; ++i) acc += std::fabs(Mm(i, j)) * t[i];
+      ab[j] = acc;
+    }
+    for (int a = 0; a < qa; ++a) {
+      const double ua = act_side[a] == Side::Upper ? -uhot[a] : uhot[a];
+      const int r = act_row[a];
+      for (int j = 0; j < k; ++j) {
+        rd[j] -= ua * Cm(r, j);
+        ab[j] += std::fabs(ua * Cm(r, j));
+      }
+    }
+    double sc = 1.0;
+    for (int j = 0; j < k; ++j) sc = std::fmax(sc, ab[j]);
+    // Multiplier signs are required exactly (u >= 0, mu >= 0), not to a tolerance: a slightly
+    // wrong-sign multiplier accepted here moves xi along directions that only eps determines
+    // (measured on recorded ticks: a tolerance of kkt_tol max(1, |u|) left xi 3e-3 (relative)
+    // from the active-set QP's, exact signs 1e-6, which is the distance of either to the
+    // reference solver). A zero multiplier with a roundoff sign falls back to the QP.
+    for (int j = 0; j < k; ++j) {
+      if (fixed_side[j] == Side::Inactive) {
+        if (!(std::fabs(rd[j]) <= tol * sc)) return false;              // stationarity
+      } else if (!((fixed_side[j] == Side::Lower ? rd[j] : -rd[j]) >= 0.0)) {
+        return false;                                                    // bound multiplier sign
+      }
+    }
+    for (int a = 0; a < qa; ++a) {
+      if (!(uhot[a] >= 0.0)) return false;                               // row multiplier sign
+    }
+    // Primal: inactive rows and bounds feasible to the active-set QP's own stopping rule
+    // (QpSettings::feasibility_tol: violation / ||row|| <= tol max(1, |bound| / ||row||), what
+    // the QP would still accept), active hard rows tight to the KKT check's scale
+    // kkt_tol max(1, |bound|, ||row||, sum_j |row_j z_j|), active soft rows on their violated side.
+    const double ftol = settings->qp.feasibility_tol;
+    auto below = [&](double val, double bound, double nrm) {  // val < bound beyond the QP's tolerance
+      return (bound - val) / nrm > ftol * std::fmax(1.0, std::fabs(bound) / nrm);
+    };
+    for (int r = 0; r < row; ++r) {
+      double val = 0.0, abs_sum = 0.0, nrm2 = 0.0;
+      for (int j = 0; j < k; ++j) {
+        const double cj = Cm(r, j);
+        val += cj * zhot[j];
+        abs_sum += std::fabs(cj * zhot[j]);
+        nrm2 += cj * cj;
+      }
+      const double nrm = std::sqrt(nrm2);
+      if (!(nrm > 0.0)) continue;  // all-zero row: never in the QP's active set, not checked by it
+      const double lo = q.lo[r], hi = q.hi[r];
+      const Side s = row_side[r];
+      const bool lo_ok = !(lo > -kInf) || !below(val, lo, nrm);
+      const bool hi_ok = !(hi < kInf) || !below(-val, -hi, nrm);
+      const double base = tol * std::fmax(1.0, std::fmax(abs_sum, nrm));
+      if (r < hard_rows) {
+        if (!lo_ok || !hi_ok) return false;
+        if (s == Side::Lower && !(std::fabs(val - lo) <= std::fmax(base, tol * std::fabs(lo)))) return false;
+        if (s == Side::Upper && !(std::fabs(val - hi) <= std::fmax(base, tol * std::fabs(hi)))) return false;
+      } else {
+        if (s == Side::Inactive && (!lo_ok || !hi_ok)) return false;
+        if (s == Side::Lower && below(-val, -lo, nrm)) return false;  // slack lo - val >= 0
+        if (s == Side::Upper && below(val, hi, nrm)) return false;    // slack hi - val <= 0
+      }
+    }
+    if (z_identity_) {
+      for (int v = 0; v < k; ++v) {
+        if (fixed_side[v] != Side::Inactive) continue;
+        if (q.lb[v] > -kInf && below(zhot[v], q.lb[v], 1.0)) return false;
+        if (q.ub[v] < kInf && below(-zhot[v], -q.ub[v], 1.0)) return false;
+      }
+    }
+    // Accepted: the working set stays (rows not in this call's QP are forgotten).
+    std::fill_n(mine, sum_ineq + nv, Side::Inactive);
+    for (int r = 0; r < row; ++r) mine[row_id[r]] = row_side[r];
+    if (z_identity_) {
+      for (int v = 0; v < nv; ++v) mine[sum_ineq + v] = fixed_side[v];
+    }
     return true;
   }
 
@@ -407,19 +569,13 @@ class HqpCore {
     }
     return rank;
   }
-  int nullspaceUpdate(int me, int k) {
+  int nullspaceUpdate(int me, int k, bool z_was_identity) {
     const int rank = householderQr(me, k);
     MatMap Zm = Z.map();
     const MatMap Q = qr.map();
-    // Z <- Z H_0 H_1 ... H_{rank-1}; the trailing k - rank columns span N_i.
-    for (int j = 0; j < rank; ++j) {
-      if (k - j > 1) {
-        Zm.block(0, j, nv, k - j).applyHouseholderOnTheRight(Q.col(j).segment(j + 1, k - j - 1), tau[j], work);
-      } else {
-        Zm.col(j) *= (1.0 - tau[j]);
-      }
-    }
-    for (int j = 0; j < k - rank; ++j) Zm.col(j) = Zm.col(j + rank);
+    // Z <- (Z H_0 H_1 ... H_{rank-1})(:, rank:k) (compact WY): the trailing k - rank columns of
+    // Z Q span N_i; only they are formed, into the leading columns.
+    applyReflectorsRight(Zm, nv, k, Q, tau, rank, lsq->wy, rank, true, z_was_identity);
     return rank;
   }
 };
@@ -439,6 +595,7 @@ class HqpT {
   static constexpr int kSumIneq = (0 + ... + Levels::kIneq);
   static constexpr int kQpVars = NV + kMaxIneq;
   static constexpr int kQpRows = kSumIneq + NV;
+  static constexpr int kHotRows = kMaxEq + kMaxIneq;  ///< objective rows of a hot-start level
   using LevelQp = DenseQp<kQpVars, 0, kQpRows, Dyn>;
   using Levels_t = std::tuple<HqpLevel<NV, Levels::kEq, Levels::kIneq, Dyn>...>;
 
@@ -446,26 +603,57 @@ class HqpT {
   HqpSettings settings;
 
   HqpT() {
-    detail::allocate(lb, NV);
-    detail::allocate(ub, NV);
-    detail::allocate(xi_, NV);
-    detail::allocate(Z_, NV, NV);
-    detail::allocate(B_, kMaxEq, NV);
-    detail::allocate(c_, kMaxEq);
-    detail::allocate(qr_, NV, kMaxEq);
-    detail::allocate(tau_, kMaxEq);
-    detail::allocate(work_, NV + kMaxEq + 1);
-    detail::allocate(dv_, kMaxIneq);
-    detail::fillValue(lb, -kInf);
-    detail::fillValue(ub, kInf);
-    detail::fillValue(xi_, 0.0);
-    detail::fillValue(Z_, 0.0);
-    detail::fillValue(B_, 0.0);
-    detail::fillValue(c_, 0.0);
-    detail::fillValue(qr_, 0.0);
-    detail::fillValue(tau_, 0.0);
-    detail::fillValue(work_, 0.0);
-    detail::fillValue(dv_, 0.0);
+    detail::allocateFilled(lb, -kInf, NV);
+    detail::allocateFilled(ub, kInf, NV);
+    detail::allocateFilled(xi_, 0.0, NV);
+    detail::allocateFilled(Z_, 0.0, NV, NV);
+    detail::allocateFilled(B_, 0.0, kMaxEq, NV);
+    detail::allocateFilled(c_, 0.0, kMaxEq);
+    detail::allocateFilled(qr_, 0.0, NV, kMaxEq);
+    detail::allocateFilled(tau_, 0.0, kMaxEq);
+    detail::allocateFilled(work_, 0.0, NV + kMaxEq + 1);
+    detail::allocateFilled(dv_, 0.0, kMaxIneq);
+    detail::allocateFilled(hot_M_, 0.0, kHotRows, NV);
+    detail::allocateFilled(hot_MQ_, 0.0, kHotRows, NV);
+    detail::allocateFilled(hot_NT_, 0.0, NV, NV);
+    detail::allocateFilled(hot_S_, 0.0, kHotRows + NV, NV);
+    detail::allocateFilled(hot_T_, 0.0, NV, kHotRows);
+    detail::allocateFilled(hot_vec_, 0.0, kHotVec);
+    detail::allocateFilled(wy_V_, 0.0, NV, NV);
+    detail::allocateFilled(wy_T_, 0.0, NV, NV);
+    detail::allocateFilled(wy_U_, 0.0, NV, NV);
+    detail::allocateFilled(wy_W_, 0.0, kWyRows, NV);
+    lsq_.wy = {detail::viewOf(wy_V_), detail::viewOf(wy_T_), detail::viewOf(wy_U_), detail::viewOf(wy_W_)};
+    {
+      double* p = hot_vec_.data();
+      auto take = [&p](int n) { double* r = p; p += n; return r; };
+      auto& l = lsq_;
+      l.cap_v = NV;
+      l.cap_r = kHotRows;
+      l.MQ = detail::viewOf(hot_MQ_);
+      l.NT = detail::viewOf(hot_NT_);
+      l.S = detail::viewOf(hot_S_);
+      l.T = detail::viewOf(hot_T_);
+      l.tau_n = take(NV);
+      l.tau_s = take(NV);
+      l.tau_t = take(kHotRows);
+      l.work = take(2 * (NV + kHotRows) + 1);
+      l.rhs = take(kHotRows + NV);
+      l.w = take(NV);
+      core_.mvec = take(kHotRows);
+      core_.zhot = take(NV);
+      core_.uhot = take(NV);
+      core_.ehot = take(NV);
+      core_.rd = take(NV + kHotRows);
+      core_.ab = take(NV);
+    }
+    core_.lsq = &lsq_;
+    core_.Mw = detail::viewOf(hot_M_);
+    core_.free_idx = hot_idx_.data();
+    core_.act_row = hot_idx_.data() + NV;
+    core_.act_side = hot_side_.data();
+    core_.row_side = hot_side_.data() + NV;
+    core_.fixed_side = hot_side_.data() + NV + kQpRows;  // act_side holds <= NV rows (checked)
     setupViews(std::make_index_sequence<sizeof...(Levels)>{});
     auto& c = core_;
     c.nv = NV;
@@ -513,6 +701,8 @@ class HqpT {
   int failedLevel() const { return core_.failed_level_; }
   const Vec<NV, Dyn>& solution() const { return xi_; }
   int totalIterations() const { return core_.total_iterations_; }
+  /// Levels of the last solve() that the hot start solved (HqpSettings::hot_start).
+  int hotLevels() const { return core_.hot_levels_; }
   /// Orthonormal basis of the null space after the last solved level (first nullspaceDim() columns).
   auto nullspaceBasis() const { return Z_.leftCols(core_.k_); }
   int nullspaceDim() const { return core_.k_; }
@@ -551,6 +741,20 @@ class HqpT {
   Vec<kMaxEq, Dyn> tau_;
   Vec<NV + kMaxEq + 1, Dyn> work_;
   Vec<kMaxIneq, Dyn> dv_;
+  // hot start workspace (working_set_lsq.hpp)
+  static constexpr int kHotVec = 2 * NV + kHotRows + 2 * (NV + kHotRows) + 1 + (kHotRows + NV) + NV + kHotRows +
+                                 3 * NV + (NV + kHotRows) + NV;
+  Mat<kHotRows, NV, Dyn> hot_M_, hot_MQ_;
+  Mat<NV, NV, Dyn> hot_NT_;
+  Mat<kHotRows + NV, NV, Dyn> hot_S_;
+  Mat<NV, kHotRows, Dyn> hot_T_;
+  Vec<kHotVec, Dyn> hot_vec_;
+  static constexpr int kWyRows = std::max(NV, kHotRows);
+  Mat<NV, NV, Dyn> wy_V_, wy_T_, wy_U_;
+  Mat<kWyRows, NV, Dyn> wy_W_;  // compact WY products (working_set_lsq.hpp)
+  std::array<int, static_cast<std::size_t>(NV + kQpRows)> hot_idx_{};
+  std::array<Side, static_cast<std::size_t>(NV + kQpRows + NV)> hot_side_{};
+  detail::WorkingSetLsq lsq_;
   detail::HqpCore core_;
 };
 

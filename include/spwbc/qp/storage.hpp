@@ -40,6 +40,18 @@ void fillValue(M& m, double v) {
   std::fill_n(m.data(), m.size(), v);
 }
 
+/// allocate() to the capacity, then fillValue(): the constructors' one step per workspace.
+template <class M>
+void allocateFilled(M& m, double v, Eigen::Index rows, Eigen::Index cols) {
+  allocate(m, rows, cols);
+  fillValue(m, v);
+}
+template <class V>
+void allocateFilled(V& v, double value, Eigen::Index size) {
+  allocate(v, size);
+  fillValue(v, value);
+}
+
 // ---- size-independent views used by the algorithm kernels (compiled once, for all sizes).
 // The templated classes own fixed-size (or capacity-sized dynamic) storage and hand the kernels
 // raw views of it; the kernels wrap them in Eigen::Map, which never allocates.

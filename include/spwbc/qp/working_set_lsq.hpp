@@ -1,0 +1,223 @@
+#pragma once
+// Equality-constrained regularised least squares on a given working set: the hot start of the
+// hierarchical QP (hqp.hpp). With the previous tick's active rows as equalities and its active
+// bounds as fixed variables, one level of eq. 11 is
+//
+//   min_z  1/2 ||M z - m||^2 + 1/2 eps ||z||^2    s.t.   N^T z = e   (oriented active rows),
+//                                                        z_v = f_v   (active bounds, v fixed)
+//
+// (M: the level's task rows and its own soft rows that are active, whose slacks are eliminated:
+// r_t = bound_t - D_t z, so their squared slack joins the objective). Null-space method on the
+// free variables F:
+//   N_F = Q [R; 0] (Householder QR of the k_F x q matrix N_F),  z_F = Q [R^{-T} e'; y],
+//   y = argmin ||M_F Q_2 y - m'||^2 + eps ||y||^2        (Q orthogonal, so ||z_F||^2 splits),
+// solved by the QR of [M_F Q_2; sqrt(eps) I] when M has at least as many rows as y has entries,
+// else through the LQ form M_F Q_2 = [L 0] Q_P^T (y = Q_P [s; 0], s from the QR of
+// [L; sqrt(eps) I]): the conditioning is that of M_F Q_2 (with the eps floor), never its square,
+// so rank-deficient tasks are handled by the factorisation and eps only breaks ties.
+// Multipliers from the stationarity condition M^T (M z - m) + eps z = N u + E mu:
+//   u = R^{-1} (Q^T g_F)_{1..q},  mu_v = g_v - (N u)_v on the fixed variables.
+// Returns false when N_F is numerically rank deficient (a dependent working set: the caller
+// falls back to the active-set QP). Not a user type: views and sizes come from HqpT.
+#include <spwbc/qp/storage.hpp>
+
+#include <Eigen/Core>
+#include <Eigen/Householder>
+#include <algorithm>
+#include <cmath>
+
+namespace spwbc::qp::detail {
+
+/// Householder QR in place of the leading rows x cols block (rows >= cols): R in the upper
+/// triangle, the reflectors' essential parts below it, their coefficients in tau.
+inline void householderQrInPlace(MatMap m, int rows, int cols, double* tau, double* work) {
+  for (int j = 0; j < cols; ++j) {
+    double beta = 0.0;
+    m.col(j).segment(j, rows - j).makeHouseholderInPlace(tau[j], beta);
+    m(j, j) = beta;
+    if (j + 1 < cols) {
+      m.block(j, j + 1, rows - j, cols - j - 1)
+          .applyHouseholderOnTheLeft(m.col(j).segment(j + 1, rows - j - 1), tau[j], work);
+    }
+  }
+}
+/// v <- Q^T v (transpose = true) or Q v for the Q of householderQrInPlace (rows x cols block).
+inline void applyQ(const MatMap& qr, int rows, int cols, const double* tau, double* v, bool transpose, double* work) {
+  VecMap vv = vmap(v, rows);
+  for (int s = 0; s < cols; ++s) {
+    const int j = transpose ? s : cols - 1 - s;
+    vv.segment(j, rows - j).applyHouseholderOnTheLeft(qr.col(j).segment(j + 1, rows - j - 1), tau[j], work);
+  }
+}
+
+/// X <- X H_0 H_1 ... H_{r-1} for the reflectors of householderQrInPlace (n x r block of qr;
+/// H_j = I - tau_j v_j v_j^T) in the compact WY form H_0 ... H_{r-1} = I - V T V^T (T upper
+/// triangular, Schreiber & Van Loan 1989): matrix products instead of r rank-one updates.
+/// Only the columns from `first` on are formed (and moved to the front when shift is true:
+/// X(:, 0 : n - first) = (X Q)(:, first : n)); x_identity: X is the identity on entry (rows == n).
+/// Workspaces (capacity at least): V n x r, T r x r, U r x n, W rows x r.
+struct WyWorkspace {
+  MatView V, T, U, W;
+};
+inline void applyReflectorsRight(MatMap X, int rows, int n, const MatMap& qr, const double* tau, int r,
+                                 const WyWorkspace& ws, int first = 0, bool shift = false, bool x_identity = false) {
+  MatMap V = ws.V.map(), T = ws.T.map(), U = ws.U.map(), W = ws.W.map();
+  const int nc = n - first;
+  if (r == 0 || rows == 0) {
+    if (x_identity) {
+      X.topLeftCorner(n, n).setIdentity();
+      return;  // first = 0 when r = 0
+    }
+    if (shift && first > 0) {
+      for (int j = 0; j < nc; ++j) X.col(j).head(rows) = X.col(j + first).head(rows);
+    }
+    return;
+  }
+  for (int j = 0; j < r; ++j) {
+    V.col(j).head(j).setZero();
+    V(j, j) = 1.0;
+    V.col(j).segment(j + 1, n - j - 1) = qr.col(j).segment(j + 1, n - j - 1);
+  }
+  for (int j = 0; j < r; ++j) {
+    T(j, j) = tau[j];
+    if (j == 0) continue;
+    // T(0:j, j) = -tau_j T(0:j, 0:j) V(:, 0:j)^T v_j   (v_j is zero above row j)
+    auto s = U.col(0).head(j);
+    s.noalias() = V.block(j, 0, n - j, j).transpose() * V.col(j).segment(j, n - j);
+    T.col(j).head(j).noalias() = T.topLeftCorner(j, j).triangularView<Eigen::Upper>() * s;
+    T.col(j).head(j) *= -tau[j];
+  }
+  // U = T V(first:n, :)^T  (r x nc)
+  auto Ub = U.topLeftCorner(r, nc);
+  Ub.noalias() = T.topLeftCorner(r, r).triangularView<Eigen::Upper>() * V.block(first, 0, nc, r).transpose();
+  if (x_identity) {  // (I - V T V^T)(:, first:n) = I(:, first:n) - V U
+    const int dst = shift ? 0 : first;
+    X.block(0, dst, n, nc).noalias() = -V.topLeftCorner(n, r) * Ub;
+    for (int j = 0; j < nc; ++j) X(first + j, dst + j) += 1.0;
+    return;
+  }
+  auto Wb = W.topLeftCorner(rows, r);
+  Wb.noalias() = X.topLeftCorner(rows, n) * V.topLeftCorner(n, r);
+  X.block(0, first, rows, nc).noalias() -= Wb * Ub;
+  if (shift && first > 0) {
+    for (int j = 0; j < nc; ++j) X.col(j).head(rows) = X.col(j + first).head(rows);
+  }
+}
+
+/// Workspace views of the working-set solve (capacities: NV variables, MR objective rows).
+struct WorkingSetLsq {
+  int cap_v = 0, cap_r = 0;
+  MatView MQ;  ///< MR x NV: M_F, then M_F Q
+  MatView NT;  ///< NV x NV: N_F (one oriented active row per column), then its QR
+  MatView S;   ///< (MR + NV) x NV: [M_F Q_2; sqrt(eps) I] or [L; sqrt(eps) I], then its QR
+  MatView T;   ///< NV x MR: (M_F Q_2)^T, then its QR (the LQ form)
+  double *tau_n = nullptr, *tau_s = nullptr, *tau_t = nullptr;
+  double* work = nullptr;  ///< 2 (NV + MR) + 1: reflector scratch, then a right-hand side
+  double* rhs = nullptr;   ///< MR + NV
+  double* w = nullptr;     ///< NV
+  WyWorkspace wy;          ///< V, T, U: NV x NV; W: MR x NV
+
+  /// Solves the problem of the file comment. M (rows x k, column-major view), m (rows); the q
+  /// active rows are columns of NT's source `Nrow(a, j)` (oriented normal a, variable j) with
+  /// right-hand sides e; `free_idx` (nf entries) lists the free variables, z (k) holds the fixed
+  /// values on entry and the solution on exit. u (q) receives the row multipliers.
+  template <class NormalFn>
+  bool solve(const MatMap& M, const double* m, int rows, int k, NormalFn&& normal, const double* e, int q,
+             const int* free_idx, int nf, double eps, double* z, double* u) {
+    if (q > nf || rows > cap_r || nf > cap_v) return false;
+    MatMap MQm = MQ.map(), Nm = NT.map(), Sm = S.map(), Tm = T.map();
+    // m' = m - M_fixed z_fixed, e' = e - N_fixed^T z_fixed
+    VecMap r = vmap(rhs, rows);
+    r = Eigen::Map<const Eigen::VectorXd>(m, rows);
+    r.noalias() -= M.topLeftCorner(rows, k) * vmap(z, k);  // the free entries of z are zero on entry
+    for (int c = 0; c < nf; ++c) MQm.col(c).head(rows) = M.col(free_idx[c]).head(rows);
+    for (int a = 0; a < q; ++a) {
+      double ea = e[a];
+      for (int c = 0; c < nf; ++c) Nm(c, a) = normal(a, free_idx[c]);
+      for (int j = 0; j < k; ++j) {
+        if (z[j] != 0.0) ea -= normal(a, j) * z[j];
+      }
+      w[a] = ea;
+    }
+    if (q > 0) {
+      householderQrInPlace(Nm, nf, q, tau_n, work);
+      double rmax = 0.0, rmin = kInf;
+      for (int a = 0; a < q; ++a) {
+        rmax = std::fmax(rmax, std::fabs(Nm(a, a)));
+        rmin = std::fmin(rmin, std::fabs(Nm(a, a)));
+      }
+      if (!(rmin > 1e-9 * rmax)) return false;  // dependent working set
+      // w = R^{-T} e',  M_F Q,  m' -= (M_F Q)_1 w
+      VecMap wv = vmap(w, q);
+      Nm.topLeftCorner(q, q).triangularView<Eigen::Upper>().transpose().solveInPlace(wv);
+      applyReflectorsRight(MQm, rows, nf, Nm, tau_n, q, wy);
+      r.noalias() -= MQm.topLeftCorner(rows, q) * wv;
+    }
+    const int ny = nf - q;
+    double* zf = rhs + cap_r;  // [w; y], then z_F (nf <= cap_v entries)
+    for (int a = 0; a < q; ++a) zf[a] = w[a];
+    double* y = zf + q;
+    const double se = std::sqrt(eps);
+    if (ny > 0) {
+      if (rows == 0) {
+        std::fill_n(y, ny, 0.0);
+      } else if (rows >= ny) {
+        // QR of [P; sqrt(eps) I], P = M_F Q_2 (rows x ny)
+        Sm.topLeftCorner(rows, ny) = MQm.block(0, q, rows, ny);
+        Sm.block(rows, 0, ny, ny).setZero();
+        Sm.block(rows, 0, ny, ny).diagonal().setConstant(se);
+        householderQrInPlace(Sm, rows + ny, ny, tau_s, work);
+        double* tv = work + cap_v + cap_r + 1;  // rows + ny entries past the reflector scratch
+        for (int i = 0; i < rows; ++i) tv[i] = rhs[i];
+        std::fill_n(tv + rows, ny, 0.0);
+        applyQ(Sm, rows + ny, ny, tau_s, tv, true, work);
+        VecMap yv = vmap(y, ny);
+        yv = vmap(tv, ny);
+        Sm.topLeftCorner(ny, ny).triangularView<Eigen::Upper>().solveInPlace(yv);
+      } else {
+        // LQ form: P^T = Q_P [L^T; 0] (QR of the ny x rows matrix P^T), P = [L 0] Q_P^T
+        Tm.topLeftCorner(ny, rows) = MQm.block(0, q, rows, ny).transpose();
+        householderQrInPlace(Tm, ny, rows, tau_t, work);
+        // [L; sqrt(eps) I] with L = R_T^T (rows x rows, lower triangular)
+        Sm.topLeftCorner(rows, rows).setZero();
+        Sm.topLeftCorner(rows, rows).triangularView<Eigen::Lower>() =
+            Tm.topLeftCorner(rows, rows).triangularView<Eigen::Upper>().transpose();
+        Sm.block(rows, 0, rows, rows).setZero();
+        Sm.block(rows, 0, rows, rows).diagonal().setConstant(se);
+        householderQrInPlace(Sm, 2 * rows, rows, tau_s, work);
+        double* tv = work + cap_v + cap_r + 1;
+        for (int i = 0; i < rows; ++i) tv[i] = rhs[i];
+        std::fill_n(tv + rows, rows, 0.0);
+        applyQ(Sm, 2 * rows, rows, tau_s, tv, true, work);
+        VecMap sv = vmap(tv, rows);
+        Sm.topLeftCorner(rows, rows).triangularView<Eigen::Upper>().solveInPlace(sv);
+        for (int i = 0; i < rows; ++i) y[i] = tv[i];
+        std::fill_n(y + rows, ny - rows, 0.0);
+        applyQ(Tm, ny, rows, tau_t, y, false, work);
+      }
+    }
+    if (q > 0) applyQ(Nm, nf, q, tau_n, zf, false, work);
+    for (int c = 0; c < nf; ++c) z[free_idx[c]] = zf[c];
+    // Gradient g = M^T (M z - m) + eps z (in rhs, k entries past the row residual) and u.
+    VecMap res = vmap(rhs, rows);
+    res.noalias() = M.topLeftCorner(rows, k) * vmap(z, k);
+    res -= Eigen::Map<const Eigen::VectorXd>(m, rows);
+    double* g = rhs + cap_r;
+    VecMap gv = vmap(g, k);
+    gv.noalias() = M.topLeftCorner(rows, k).transpose() * res;
+    gv += eps * vmap(z, k);
+    if (q > 0) {
+      double* tq = w;
+      for (int c = 0; c < nf; ++c) tq[c] = g[free_idx[c]];
+      applyQ(Nm, nf, q, tau_n, tq, true, work);
+      VecMap uv = vmap(u, q);
+      uv = vmap(tq, q);
+      Nm.topLeftCorner(q, q).triangularView<Eigen::Upper>().solveInPlace(uv);
+    }
+    return vmap(z, k).allFinite() && vmap(u, q).allFinite();
+  }
+  /// The gradient M^T (M z - m) + eps z of the last solve() (k entries).
+  const double* gradient() const { return rhs + cap_r; }
+};
+
+}  // namespace spwbc::qp::detail

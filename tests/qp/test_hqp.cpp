@@ -204,23 +204,19 @@ TEST(Hqp, HierarchyProperties) {
   }
 }
 
-// Warm starts along slowly varying sequences give the cold solution. The active-set warm start
-// (hot_start = false) follows the cold active-set QP closely. The hot start (working_set_lsq.hpp)
-// accepts the previous working set when no inactive row is violated beyond the QP's
-// feasibility_tol (1e-9 relative), where the cold QP may have made such a row active: with the
-// default tolerance the two differ by that tolerance (amplified at eps = 1e-8 along directions
-// only eps fixes), with feasibility_tol = 1e-13 by roundoff.
+// Warm starts along slowly varying sequences give the cold solution: the active-set warm start
+// (hot_start = false) and the hot start (working_set_lsq.hpp), which solves each level on the
+// previous working set by another factorisation and keeps it only if it is optimal.
 TEST(Hqp, WarmStartGivesColdSolution) {
   struct Case {
     bool hot;
     double eps, ftol, bound;
     const char* name;
   };
-  // bounds ~10x the measured worst (2.8e-10, 1.3e-8, 8.6e-11, 4.9e-12)
+  // bounds ~10x the measured worst (2.8e-10, 8.6e-11, 4.9e-12)
   for (const Case c : {Case{false, 1e-8, 1e-9, 3e-9, "Hqp |xi_warm - xi_cold| (active-set warm start)"},
-                       Case{true, 1e-8, 1e-9, 1.5e-7, "Hqp |xi_hot - xi_cold| (hot start, eps 1e-8)"},
-                       Case{true, 1e-8, 1e-13, 1e-9, "Hqp |xi_hot - xi_cold| (hot, eps 1e-8, ftol 1e-13)"},
-                       Case{true, 1e-4, 1e-13, 5e-11, "Hqp |xi_hot - xi_cold| (hot, eps 1e-4, ftol 1e-13)"}}) {
+                       Case{true, 1e-8, 1e-9, 1e-9, "Hqp |xi_hot - xi_cold| (hot start, eps 1e-8)"},
+                       Case{true, 1e-4, 1e-9, 5e-11, "Hqp |xi_hot - xi_cold| (hot start, eps 1e-4)"}}) {
     std::mt19937 rng(spwbc::test::kSeed + 30);
     std::normal_distribution<double> nd(0.0, 1e-3);
     static H3 warm, cold;
@@ -259,6 +255,23 @@ TEST(Hqp, WarmStartGivesColdSolution) {
     }
     std::printf("[ info     ] %s: active-set changes after the first step: cold %ld, warm %ld; hot levels %ld of %ld\n",
                 c.name, it_cold, it_warm, hot_levels, levels);
+  }
+}
+
+TEST(Hqp, HotStartReleasesASoftRowThatNoLongerBinds) {
+  // Regression (found in review): one soft row 10 z >= lo. At lo = 1 the row binds with a positive
+  // slack and stays in the working set; at lo = -1, -10, -100 it no longer binds (the optimum is
+  // z = 0), but with the row kept active the hot solution 10 z = lo sits O(eps) on the wrong
+  // side of its slack's sign, which a tolerance on that sign accepted (z = lo / 10 on every later
+  // call). The sign is required exactly: hot == cold.
+  static Hqp<1, Level<0, 1>> hot, cold;
+  hot.level<0>().D(0, 0) = cold.level<0>().D(0, 0) = 10.0;
+  for (double lo : {1.0, -1.0, -10.0, -100.0, -100.0}) {
+    hot.level<0>().lo(0) = cold.level<0>().lo(0) = lo;
+    ASSERT_EQ(hot.solve(true), QpStatus::Optimal);
+    ASSERT_EQ(cold.solve(false), QpStatus::Optimal);
+    EXPECT_NEAR(hot.solution()(0), cold.solution()(0), 1e-12) << "lo = " << lo;
+    EXPECT_NEAR(cold.solution()(0), lo > 0 ? lo / 10.0 : 0.0, 1e-8) << "lo = " << lo;
   }
 }
 

@@ -502,7 +502,9 @@ class HqpCore {
         nrm2 += cj * cj;
       }
       const double nrm = std::sqrt(nrm2);
-      if (!(nrm > 0.0)) continue;  // all-zero row: never in the QP's active set, not checked by it
+      // An all-zero row does not depend on z: hard ones are never in the QP (dropped above), an own
+      // one's slack is the same constant whatever z (and is recomputed from xi afterwards).
+      if (!(nrm > 0.0)) continue;
       const double lo = q.lo[r], hi = q.hi[r];
       const Side s = row_side[r];
       const bool lo_ok = !(lo > -kInf) || !below(val, lo, nrm);
@@ -514,8 +516,12 @@ class HqpCore {
         if (s == Side::Upper && !(std::fabs(val - hi) <= std::fmax(base, tol * std::fabs(hi)))) return false;
       } else {
         if (s == Side::Inactive && (!lo_ok || !hi_ok)) return false;
-        if (s == Side::Lower && below(-val, -lo, nrm)) return false;  // slack lo - val >= 0
-        if (s == Side::Upper && below(val, hi, nrm)) return false;    // slack hi - val <= 0
+        // An active soft row's slack is its multiplier (Lower: u = lo - val, Upper: u = val - hi):
+        // its sign is required exactly, like the other multipliers. (With the row kept active, a
+        // row that no longer binds sits at val - lo = O(eps) on the wrong side, inside any
+        // feasibility tolerance, while the optimum can be O(1) away.)
+        if (s == Side::Lower && !(lo - val >= 0.0)) return false;
+        if (s == Side::Upper && !(val - hi >= 0.0)) return false;
       }
     }
     if (z_identity_) {

@@ -270,7 +270,7 @@ void replayQpCase(benchmark::State& st, C& c, const std::vector<examples::Record
   long not_optimal = 0, hot_levels = 0, levels = 0;
   std::FILE* f = dump.empty() ? nullptr : std::fopen(dump.c_str(), "w");
   auto setHot = [&](bool on) {
-    staticFor<C::NMODES>([&](auto M) { c.template problem<decltype(M)::value>().hqp.settings.hot_start = on; });
+    c.forEachProblem([on](auto& p) { p.hqp.settings.hot_start = on; });
   };
   // one solve of tick t's HQP in its recorded mode, timed; the problem appended to the dump file
   auto solve = [&](const examples::RecordedTick<D>& t, int pass) {

@@ -56,9 +56,7 @@ class SimControllerOf final : public SimController<typename Ctrl::Description> {
     std::apply([&](auto&... t) { (setWeight(t, wrench, loop_force), ...); }, wbc_->tasks());
   }
   void setHqpHotStart(bool on) override {
-    [&]<int... M>(std::integer_sequence<int, M...>) {
-      ((wbc_->template problem<M>().hqp.settings.hot_start = on), ...);
-    }(std::make_integer_sequence<int, D::Modes::N>{});
+    wbc_->forEachProblem([on](auto& p) { p.hqp.settings.hot_start = on; });
   }
   wbc::WbcStatus tick(const Vec<D::Tree::NQ>& q, const Vec<D::Tree::NV>& v, const typename Ctrl::Refs& ref,
                       typename Ctrl::Output& out) override {

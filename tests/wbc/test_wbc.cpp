@@ -229,10 +229,8 @@ TEST(Wbc, HotStartAgreesWithTheActiveSetQpOnConsecutiveTicks) {
   static WbcFixture f;
   static BipedRdWbc rd_hot(f.model, f.loops, f.params), rd_as(f.model, f.loops, f.params);
   static BipedFdWbc fd_hot(f.model, f.loops, f.params), fd_as(f.model, f.loops, f.params);
-  staticFor<4>([&](auto M) {
-    rd_as.problem<decltype(M)::value>().hqp.settings.hot_start = false;
-    fd_as.problem<decltype(M)::value>().hqp.settings.hot_start = false;
-  });
+  rd_as.forEachProblem([](auto& p) { p.hqp.settings.hot_start = false; });
+  fd_as.forEachProblem([](auto& p) { p.hqp.settings.hot_start = false; });
   WorstError tau_rd("RD hot vs active-set start: |tau| [N m]"), tau_fd("FD hot vs active-set start: |tau| [N m]");
   WorstError task("hot vs active-set start: level task residual (relative)");
   long hot = 0, levels = 0;

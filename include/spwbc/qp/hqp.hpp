@@ -127,7 +127,10 @@ class HqpCore {
  public:
   int nv = 0, num_levels = 0, sum_ineq = 0;
   double *lb = nullptr, *ub = nullptr, *xi = nullptr;
-  MatView Z, B, qr;
+  MatView Z, qr;
+  /// B = A_i Z (me x k) and c = b_i - A_i xi* (me): the top rows of the hot start's objective
+  /// [M; m] (Mw, mvec), whose active soft rows hotSolve() appends below them.
+  MatView B;
   double *c = nullptr, *tau = nullptr, *work = nullptr, *dv = nullptr;
   Side* ws = nullptr;  ///< num_levels x (sum_ineq + nv), row-major by level
   int* row_id = nullptr;
@@ -135,7 +138,7 @@ class HqpCore {
   DenseQpCore* qp = nullptr;
   QpSettings* qp_settings = nullptr;  ///< the level QP's settings (budget set per level)
   const HqpSettings* settings = nullptr;
-  // hot start (working_set_lsq.hpp): objective rows M, m; solution, multipliers, scratch
+  // hot start (working_set_lsq.hpp): objective rows M, m (B, c on top); solution, multipliers, scratch
   WorkingSetLsq* lsq = nullptr;
   MatView Mw;
   double *mvec = nullptr, *zhot = nullptr, *uhot = nullptr, *ehot = nullptr, *rd = nullptr, *ab = nullptr;
@@ -180,6 +183,15 @@ class HqpCore {
     return status_;
   }
   Side* levelWs(int i) const { return ws + static_cast<std::ptrdiff_t>(i) * (sum_ineq + nv); }
+  // Remembers a level's working set keyed by (level, row) / bound index: the sides of its `rows`
+  // QP rows and, while Z = I, of its simple bounds (rows not in this call's QP are forgotten).
+  void storeWorkingSet(Side* mine, int rows, const Side* row_sides, const Side* bound_sides) const {
+    std::fill_n(mine, sum_ineq + nv, Side::Inactive);
+    for (int r = 0; r < rows; ++r) mine[row_id[r]] = row_sides[r];
+    if (z_identity_) {
+      for (int v = 0; v < nv; ++v) mine[sum_ineq + v] = bound_sides[v];
+    }
+  }
 
   // Appends the rows of level j (< current) as hard rows with frozen slacks r_j* (eq. 11),
   // skipping rows that are constant on the current null space (their value is fixed and feasible).
@@ -305,8 +317,7 @@ class HqpCore {
       QpStatus st = QpStatus::Optimal;
       const bool hot = warm && settings->hot_start && hotSolve(k, me, hard_rows, row, mine);
       if (hot) {
-        ++hot_levels_;
-        res.iterations = 0;
+        ++hot_levels_;  // res.iterations stays 0: no active-set change
       } else {
         // Hessian [B^T B + eps I, 0; 0, I], gradient [-B^T c; 0]
         if (me > 0) {
@@ -341,12 +352,7 @@ class HqpCore {
         } else {
           st = q.solve(false);
         }
-        // Remember the working set keyed by (level, row) / bound index.
-        std::fill_n(mine, sum_ineq + nv, Side::Inactive);
-        for (int r = 0; r < row; ++r) mine[row_id[r]] = q.ws_ineq[r];
-        if (z_identity_) {
-          for (int v = 0; v < nv; ++v) mine[sum_ineq + v] = q.ws_bound[v];
-        }
+        storeWorkingSet(mine, row, q.ws_ineq, q.ws_bound);
         res.iterations = q.iterations_;
         total_iterations_ += q.iterations_;
       }
@@ -356,12 +362,12 @@ class HqpCore {
         return false;
       }
       // xi* += Z z
-      const double* zsol = hot ? zhot : q.x;
+      double* zsol = hot ? zhot : q.x;
       if (k > 0) {
         if (z_identity_) {
-          xv += vmap(const_cast<double*>(zsol), nv);
+          xv += vmap(zsol, nv);
         } else {
-          xv.noalias() += Zm.leftCols(k) * vmap(const_cast<double*>(zsol), k);
+          xv.noalias() += Zm.leftCols(k) * vmap(zsol, k);
         }
       }
     } else {
@@ -401,7 +407,7 @@ class HqpCore {
   // false and the caller runs the active-set QP.
   bool hotSolve(int k, int me, int hard_rows, int row, Side* mine) {
     DenseQpCore& q = *qp;
-    const MatMap Cm = q.C.map(), Bm = B.map();
+    const MatMap Cm = q.C.map();
     MatMap Mm = Mw.map();
     const double eps = settings->regularization, tol = settings->qp.kkt_tol;
     // Fixed variables (active simple bounds, Z = I only) and free ones.
@@ -419,12 +425,9 @@ class HqpCore {
       }
       fixed_side[v] = s;
     }
-    // Active hard rows (oriented: n^T z >= e) and the objective rows [B; active soft rows].
+    // Active hard rows (oriented: n^T z >= e) and the objective rows [B; active soft rows] (B and
+    // c already are the top me rows of Mw, mvec).
     int qa = 0, nr = me;
-    if (me > 0) {
-      Mm.topLeftCorner(me, k) = Bm.topLeftCorner(me, k);
-      std::copy_n(c, me, mvec);
-    }
     for (int r = 0; r < row; ++r) {
       Side s = mine[row_id[r]];
       if ((s == Side::Lower && !(q.lo[r] > -kInf)) || (s == Side::Upper && !(q.hi[r] < kInf))) s = Side::Inactive;
@@ -531,12 +534,7 @@ class HqpCore {
         if (q.ub[v] < kInf && below(-zhot[v], -q.ub[v], 1.0)) return false;
       }
     }
-    // Accepted: the working set stays (rows not in this call's QP are forgotten).
-    std::fill_n(mine, sum_ineq + nv, Side::Inactive);
-    for (int r = 0; r < row; ++r) mine[row_id[r]] = row_side[r];
-    if (z_identity_) {
-      for (int v = 0; v < nv; ++v) mine[sum_ineq + v] = fixed_side[v];
-    }
+    storeWorkingSet(mine, row, row_side, fixed_side);  // accepted: the working set stays
     return true;
   }
 
@@ -613,8 +611,6 @@ class HqpT {
     detail::allocateFilled(ub, kInf, NV);
     detail::allocateFilled(xi_, 0.0, NV);
     detail::allocateFilled(Z_, 0.0, NV, NV);
-    detail::allocateFilled(B_, 0.0, kMaxEq, NV);
-    detail::allocateFilled(c_, 0.0, kMaxEq);
     detail::allocateFilled(qr_, 0.0, NV, kMaxEq);
     detail::allocateFilled(tau_, 0.0, kMaxEq);
     detail::allocateFilled(work_, 0.0, NV + kMaxEq + 1);
@@ -669,9 +665,9 @@ class HqpT {
     c.ub = ub.data();
     c.xi = xi_.data();
     c.Z = detail::viewOf(Z_);
-    c.B = detail::viewOf(B_);
+    c.B = {hot_M_.data(), kMaxEq, NV, kHotRows};  // the top rows of the hot start's M
     c.qr = detail::viewOf(qr_);
-    c.c = c_.data();
+    c.c = c.mvec;
     c.tau = tau_.data();
     c.work = work_.data();
     c.dv = dv_.data();
@@ -741,13 +737,12 @@ class HqpT {
   std::array<int, static_cast<std::size_t>(kQpRows)> row_id_{};
   Vec<NV, Dyn> xi_;
   Mat<NV, NV, Dyn> Z_;
-  Mat<kMaxEq, NV, Dyn> B_;
-  Vec<kMaxEq, Dyn> c_;
   Mat<NV, kMaxEq, Dyn> qr_;
   Vec<kMaxEq, Dyn> tau_;
   Vec<NV + kMaxEq + 1, Dyn> work_;
   Vec<kMaxIneq, Dyn> dv_;
-  // hot start workspace (working_set_lsq.hpp)
+  // hot start workspace (working_set_lsq.hpp); kHotVec: the sizes taken from hot_vec_ in the
+  // constructor, in its order
   static constexpr int kHotVec = 2 * NV + kHotRows + 2 * (NV + kHotRows) + 1 + (kHotRows + NV) + NV + kHotRows +
                                  3 * NV + (NV + kHotRows) + NV;
   Mat<kHotRows, NV, Dyn> hot_M_, hot_MQ_;

@@ -181,6 +181,11 @@ class Wbc {
   /// The problem of mode M (its HQP, E, results), for tests and benchmarks.
   template <int M>
   Problem<M>& problem() { return std::get<M>(problems_); }
+  /// Calls f(problem) for every mode's problem (e.g. to set every HQP's settings).
+  template <class Fn>
+  void forEachProblem(Fn&& f) {
+    std::apply([&](auto&... p) { (f(p), ...); }, problems_);
+  }
 
   /// Problem-tree torque limits (DMC: the serial box of the loop-driven joints).
   const Vec<NPA>& torqueLimit() const { return tau_hi_; }

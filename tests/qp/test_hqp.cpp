@@ -275,6 +275,46 @@ TEST(Hqp, HotStartReleasesASoftRowThatNoLongerBinds) {
   }
 }
 
+TEST(Hqp, RegularizedTriangularSolveMatchesDenseQr) {
+  // The hot start's structured QR of [U; sqrt(eps) I] (U upper triangular; working_set_lsq.hpp)
+  // against Eigen's dense Householder QR of the stacked matrix (independent code) on random,
+  // rank-deficient (zero rows and columns) and badly scaled U. The difference in s relative to a
+  // least-squares solve's forward error scale cond (||s|| + ||c|| / sigma_min) (cond =
+  // ||U|| / sqrt(eps) + 1, sigma_min >= sqrt(eps)): measured worst 3.1e-16; bound 3e-15.
+  std::mt19937 rng(spwbc::test::kSeed + 77);
+  std::normal_distribution<double> nd;
+  std::uniform_int_distribution<int> pick(0, 3);
+  spwbc::test::WorstError worst("Hqp structured [U; se I] solve vs dense QR / cond");
+  Eigen::MatrixXd a(60, 30);
+  Eigen::VectorXd c(30), d(30);
+  for (int trial = 0; trial < 2000; ++trial) {
+    const int n = 1 + trial % 30;
+    const double se = std::pow(10.0, -4.0 + 4.0 * (trial % 5) / 4.0);  // 1e-4 ... 1
+    Eigen::MatrixXd U = Eigen::MatrixXd::Zero(n, n);
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i <= j; ++i) U(i, j) = nd(rng);
+    const int kind = pick(rng);
+    if (kind == 1) U.row(n / 2).setZero();                       // rank deficient
+    if (kind == 2) U.col(n / 2).setZero();
+    if (kind == 3) U *= std::pow(10.0, -6.0 + 8.0 * (trial % 7) / 6.0);  // scale 1e-6 ... 1e2
+    Eigen::VectorXd rhs(n);
+    for (int i = 0; i < n; ++i) rhs(i) = nd(rng);
+    Eigen::MatrixXd stack(2 * n, n);
+    stack << U, se * Eigen::MatrixXd::Identity(n, n);
+    Eigen::VectorXd full = Eigen::VectorXd::Zero(2 * n);
+    full.head(n) = rhs;
+    const Eigen::VectorXd ref = stack.householderQr().solve(full);
+    a.setConstant(std::nan(""));  // rows n..2n-1 are workspace, nothing else is read
+    a.topLeftCorner(n, n) = U;
+    c.head(n) = rhs;
+    spwbc::qp::detail::solveRegularizedTriangular(spwbc::qp::detail::MatMap(a.data(), 60, 30, Eigen::OuterStride<>(60)), n, se, c.data(), d.data());
+    // forward error of a least-squares solve: u cond (||s|| + ||r|| / sigma_min), sigma_min >= se
+    const double cond = U.norm() / se + 1.0;
+    worst.add((c.head(n) - ref).norm() / (cond * (ref.norm() + rhs.norm() / se)));
+  }
+  EXPECT_LE(worst.value(), 3e-15);
+}
+
 TEST(Hqp, NonFiniteInputGivesStatusNotNaN) {
   std::mt19937 rng(spwbc::test::kSeed + 40);
   auto& h = shared();

@@ -134,6 +134,7 @@ class HqpCore {
   double *c = nullptr, *tau = nullptr, *work = nullptr, *dv = nullptr;
   Side* ws = nullptr;  ///< num_levels x (sum_ineq + nv), row-major by level
   int* row_id = nullptr;
+  int* qr_perm = nullptr;  ///< me: the column order of the pivoted QR in qr (householderQr)
   const HqpLevelView* levels = nullptr;
   DenseQpCore* qp = nullptr;
   QpSettings* qp_settings = nullptr;  ///< the level QP's settings (budget set per level)
@@ -148,6 +149,7 @@ class HqpCore {
   int k_ = 0;
   int hot_levels_ = 0;
   bool z_identity_ = true;
+  int qr_rank_ = -1;  ///< rank of the current level's householderQr, -1: not factorised yet
   QpStatus status_ = QpStatus::NotSolved;
   int failed_level_ = -1;
   int total_iterations_ = 0;
@@ -314,6 +316,10 @@ class HqpCore {
       }
       q.setDimensions(nq, 0, row);
       Side* mine = levelWs(I);
+      // The null-space update's pivoted QR of B^T, run to completion: factorised before the level
+      // solve, it is also the LQ form of the hot start's task when no row of the level is active.
+      qr_rank_ = -1;
+      if (me > 0 && I + 1 < num_levels && k > 0) qr_rank_ = householderQr(me, k);
       QpStatus st = QpStatus::Optimal;
       const bool hot = warm && settings->hot_start && hotSolve(k, me, hard_rows, row, mine);
       if (hot) {
@@ -387,7 +393,8 @@ class HqpCore {
       if (I + 1 < num_levels && k > 0) {
         const bool was_identity = z_identity_;
         z_identity_ = false;  // Z is written by nullspaceUpdate (from the identity when it was one)
-        const int rank = nullspaceUpdate(me, k, was_identity);
+        if (qr_rank_ < 0) qr_rank_ = householderQr(me, k);  // (levels without QP variables: nq = 0)
+        const int rank = nullspaceUpdate(qr_rank_, k, was_identity);
         res.rank = rank;
         k_ = k - rank;
       }  // the last level's rank is not needed (and not computed: rank stays 0)
@@ -447,7 +454,10 @@ class HqpCore {
       }
     }
     auto normal = [&](int a, int j) { return (act_side[a] == Side::Upper ? -1.0 : 1.0) * Cm(act_row[a], j); };
-    if (!lsq->solve(Mm, mvec, nr, k, normal, ehot, qa, free_idx, nf, eps, zhot, uhot)) return false;
+    // The task's LQ form from the null-space update's QR (P = B: no active row, bound or soft row)
+    PivotedLq lq;
+    if (qr_rank_ >= 0 && qa == 0 && nf == k && nr == me) lq = {qr, tau, qr_perm, me};
+    if (!lsq->solve(Mm, mvec, nr, k, normal, ehot, qa, free_idx, nf, eps, zhot, uhot, lq)) return false;
     // Stationarity: rd = g - N u (g = M^T (M z - m) + eps z), its scale
     // max(1, || |M|^T (|M||z| + |m|) + eps |z| + |N||u| ||_inf), and the bound multipliers.
     const double* g = lsq->gradient();
@@ -538,16 +548,22 @@ class HqpCore {
     return true;
   }
 
-  // Householder QR with column pivoting of B^T (k x me) in qr; returns the numerical rank.
+  // Householder QR with column pivoting of B^T (k x me) in qr, all min(k, me) steps (column order
+  // in qr_perm); returns the numerical rank: the steps before the first pivot column whose norm is
+  // below rank_tol times the largest column norm (the later steps do not change those reflectors).
   int householderQr(int me, int k) {
     MatMap Q = qr.map();
     VecMap tv = vmap(tau, me);
     Q.topLeftCorner(k, me) = B.map().topLeftCorner(me, k).transpose();
     double maxnorm = 0.0;
-    for (int j = 0; j < me; ++j) maxnorm = std::fmax(maxnorm, Q.col(j).head(k).norm());
+    for (int j = 0; j < me; ++j) {
+      maxnorm = std::fmax(maxnorm, Q.col(j).head(k).norm());
+      qr_perm[j] = j;
+    }
     const double tol = settings->rank_tol * maxnorm;
     const int steps = std::min(k, me);
     int rank = 0;
+    bool full = true;
     for (int j = 0; j < steps; ++j) {
       int p = j;
       double best = -1.0;
@@ -558,8 +574,11 @@ class HqpCore {
           p = cc;
         }
       }
-      if (!(std::sqrt(best) > tol) || maxnorm == 0.0) break;
-      if (p != j) Q.col(j).head(k).swap(Q.col(p).head(k));
+      if (!(std::sqrt(best) > tol) || maxnorm == 0.0) full = false;
+      if (p != j) {
+        Q.col(j).head(k).swap(Q.col(p).head(k));
+        std::swap(qr_perm[j], qr_perm[p]);
+      }
       double beta = 0.0;
       auto col = Q.col(j).segment(j, k - j);
       col.makeHouseholderInPlace(tv(j), beta);
@@ -569,12 +588,12 @@ class HqpCore {
       } else if (j + 1 < me) {
         Q.block(j, j + 1, 1, me - j - 1) *= (1.0 - tv(j));
       }
-      ++rank;
+      if (full) ++rank;
     }
     return rank;
   }
-  int nullspaceUpdate(int me, int k, bool z_was_identity) {
-    const int rank = householderQr(me, k);
+  // Z <- Z null(B) from the QR of householderQr (its numerical rank `rank`); returns rank.
+  int nullspaceUpdate(int rank, int k, bool z_was_identity) {
     MatMap Zm = Z.map();
     const MatMap Q = qr.map();
     // Z <- (Z H_0 H_1 ... H_{rank-1})(:, rank:k) (compact WY): the trailing k - rank columns of
@@ -673,6 +692,7 @@ class HqpT {
     c.dv = dv_.data();
     c.ws = ws_.data();
     c.row_id = row_id_.data();
+    c.qr_perm = qr_perm_.data();
     c.levels = views_.data();
     c.qp = &qp_.kernel();
     c.qp_settings = &qp_.settings;
@@ -735,6 +755,7 @@ class HqpT {
   LevelQp qp_;
   std::array<Side, static_cast<std::size_t>(kNumLevels * (kSumIneq + NV))> ws_{};
   std::array<int, static_cast<std::size_t>(kQpRows)> row_id_{};
+  std::array<int, static_cast<std::size_t>(kMaxEq)> qr_perm_{};
   Vec<NV, Dyn> xi_;
   Mat<NV, NV, Dyn> Z_;
   Mat<NV, kMaxEq, Dyn> qr_;

@@ -25,6 +25,7 @@
 #include <Eigen/Householder>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace spwbc::qp::detail {
 
@@ -48,6 +49,51 @@ inline void applyQ(const MatMap& qr, int rows, int cols, const double* tau, doub
     const int j = transpose ? s : cols - 1 - s;
     vv.segment(j, rows - j).applyHouseholderOnTheLeft(qr.col(j).segment(j + 1, rows - j - 1), tau[j], work);
   }
+}
+
+/// min_s ||U s - c||^2 + eps ||s||^2 for the upper triangular n x n block U in rows 0..n-1 of
+/// `a` (se = sqrt(eps); rows n..2n-1 of `a` are workspace, U is overwritten): the Householder QR
+/// of [U; se I] that keeps its zeros. Column j's nonzeros below the diagonal are only the
+/// regularisation rows 0..j (the diagonal entry and the fill of the earlier columns), so its
+/// reflector has j + 2 entries and U's rows below j are never touched: ~2/3 n^3 flops instead of
+/// the dense QR's ~10/3 n^3, the same orthogonal factorisation (R's conditioning is that of
+/// [U; se I]). The right-hand side [c; 0] is transformed on the way (d: n entries of workspace)
+/// and s overwrites c (back substitution with R; a zero pivot, possible only for se = 0, gives a
+/// non-finite s, which the caller rejects).
+inline void solveRegularizedTriangular(MatMap a, int n, double se, double* c, double* d) {
+  for (int j = 0; j < n; ++j) {
+    double* e = &a(n, j);
+    std::fill_n(e, n, 0.0);
+    e[j] = se;
+    d[j] = 0.0;
+  }
+  for (int j = 0; j < n; ++j) {
+    double* v = &a(n, j);  // rows n..n+j of column j: the part the reflector eliminates
+    double tail = 0.0;
+    for (int i = 0; i <= j; ++i) tail += v[i] * v[i];
+    if (!(tail > std::numeric_limits<double>::min())) continue;  // nothing below the diagonal
+    const double x0 = a(j, j);
+    double beta = std::sqrt(x0 * x0 + tail);
+    if (x0 >= 0.0) beta = -beta;
+    const double inv = 1.0 / (x0 - beta), tau = (beta - x0) / beta;
+    for (int i = 0; i <= j; ++i) v[i] *= inv;  // the reflector [1; v]
+    a(j, j) = beta;
+    for (int col = j + 1; col < n; ++col) {
+      double* w = &a(n, col);
+      double t = a(j, col);
+      for (int i = 0; i <= j; ++i) t += v[i] * w[i];
+      t *= tau;
+      a(j, col) -= t;
+      for (int i = 0; i <= j; ++i) w[i] -= t * v[i];
+    }
+    double t = c[j];
+    for (int i = 0; i <= j; ++i) t += v[i] * d[i];
+    t *= tau;
+    c[j] -= t;
+    for (int i = 0; i <= j; ++i) d[i] -= t * v[i];
+  }
+  VecMap cv = vmap(c, n);
+  a.topLeftCorner(n, n).triangularView<Eigen::Upper>().solveInPlace(cv);
 }
 
 /// X <- X H_0 H_1 ... H_{r-1} for the reflectors of householderQrInPlace (n x r block of qr;
@@ -104,6 +150,18 @@ inline void applyReflectorsRight(MatMap X, int rows, int n, const MatMap& qr, co
   }
 }
 
+/// A pivoted QR of the task's transpose computed by the caller, P^T Pi = Q_T R_T (reflectors
+/// below the diagonal of qr, coefficients tau, column order perm: column i of P^T Pi is column
+/// perm[i] of P^T; `rows` steps, all of them): with it the LQ form P = Pi [L 0] Q_T^T,
+/// L = R_T^T, is not factorised again. Usable when P is the whole objective M (no active row or
+/// bound): rows == M's rows < its columns.
+struct PivotedLq {
+  MatView qr;
+  const double* tau = nullptr;
+  const int* perm = nullptr;
+  int rows = -1;  ///< < 0: none
+};
+
 /// Workspace views of the working-set solve (capacities: NV variables, MR objective rows).
 struct WorkingSetLsq {
   int cap_v = 0, cap_r = 0;
@@ -123,7 +181,7 @@ struct WorkingSetLsq {
   /// values on entry and the solution on exit. u (q) receives the row multipliers.
   template <class NormalFn>
   bool solve(const MatMap& M, const double* m, int rows, int k, NormalFn&& normal, const double* e, int q,
-             const int* free_idx, int nf, double eps, double* z, double* u) {
+             const int* free_idx, int nf, double eps, double* z, double* u, const PivotedLq& lq = PivotedLq{}) {
     if (q > nf || rows > cap_r || nf > cap_v) return false;
     MatMap MQm = MQ.map(), Nm = NT.map(), Sm = S.map(), Tm = T.map();
     // m' = m - M_fixed z_fixed, e' = e - N_fixed^T z_fixed
@@ -162,38 +220,38 @@ struct WorkingSetLsq {
       if (rows == 0) {
         std::fill_n(y, ny, 0.0);
       } else if (rows >= ny) {
-        // QR of [P; sqrt(eps) I], P = M_F Q_2 (rows x ny)
+        // QR of P = M_F Q_2 (rows x ny) = Q_P [R; 0], then the QR of [R; sqrt(eps) I] keeping its
+        // zeros: together the QR of [P; sqrt(eps) I]
         Sm.topLeftCorner(rows, ny) = MQm.block(0, q, rows, ny);
-        Sm.block(rows, 0, ny, ny).setZero();
-        Sm.block(rows, 0, ny, ny).diagonal().setConstant(se);
-        householderQrInPlace(Sm, rows + ny, ny, tau_s, work);
-        double* tv = work + cap_v + cap_r + 1;  // rows + ny entries past the reflector scratch
+        householderQrInPlace(Sm, rows, ny, tau_s, work);
+        double* tv = work + cap_v + cap_r + 1;  // rows entries past the reflector scratch
         for (int i = 0; i < rows; ++i) tv[i] = rhs[i];
-        std::fill_n(tv + rows, ny, 0.0);
-        applyQ(Sm, rows + ny, ny, tau_s, tv, true, work);
-        VecMap yv = vmap(y, ny);
-        yv = vmap(tv, ny);
-        Sm.topLeftCorner(ny, ny).triangularView<Eigen::Upper>().solveInPlace(yv);
+        applyQ(Sm, rows, ny, tau_s, tv, true, work);
+        for (int i = 0; i < ny; ++i) y[i] = tv[i];
+        solveRegularizedTriangular(Sm, ny, se, y, tv + rows);  // Q_P's reflectors no longer needed
       } else {
-        // LQ form: P^T = Q_P [L^T; 0] (QR of the ny x rows matrix P^T), P = [L 0] Q_P^T
-        Tm.topLeftCorner(ny, rows) = MQm.block(0, q, rows, ny).transpose();
-        householderQrInPlace(Tm, ny, rows, tau_t, work);
-        // [L; sqrt(eps) I] with L = R_T^T (rows x rows, lower triangular)
-        Sm.topLeftCorner(rows, rows).setZero();
-        Sm.topLeftCorner(rows, rows).triangularView<Eigen::Lower>() =
-            Tm.topLeftCorner(rows, rows).triangularView<Eigen::Upper>().transpose();
-        Sm.block(rows, 0, rows, rows).setZero();
-        Sm.block(rows, 0, rows, rows).diagonal().setConstant(se);
-        householderQrInPlace(Sm, 2 * rows, rows, tau_s, work);
+        // LQ form: P^T Pi = Q_T [R_T; 0] (QR of the ny x rows matrix P^T; Pi = I, or the caller's
+        // pivoted QR), P = Pi [L 0] Q_T^T with L = R_T^T
+        const bool shared = lq.rows == rows && q == 0 && nf == k;
+        const MatMap Tq = shared ? lq.qr.map() : Tm;
+        const double* tq = shared ? lq.tau : tau_t;
+        if (!shared) {
+          Tm.topLeftCorner(ny, rows) = MQm.block(0, q, rows, ny).transpose();
+          householderQrInPlace(Tm, ny, rows, tau_t, work);
+        }
+        // min ||L s - Pi^T m'||^2 + eps ||s||^2 (L rows x rows, lower triangular): with rows and
+        // columns reversed (J L J, J the exchange matrix) L is upper triangular.
+        const int n = rows;
+        for (int c = 0; c < n; ++c) {
+          for (int i = 0; i <= c; ++i) Sm(i, c) = Tq(n - 1 - c, n - 1 - i);
+          for (int i = c + 1; i < n; ++i) Sm(i, c) = 0.0;
+        }
         double* tv = work + cap_v + cap_r + 1;
-        for (int i = 0; i < rows; ++i) tv[i] = rhs[i];
-        std::fill_n(tv + rows, rows, 0.0);
-        applyQ(Sm, 2 * rows, rows, tau_s, tv, true, work);
-        VecMap sv = vmap(tv, rows);
-        Sm.topLeftCorner(rows, rows).triangularView<Eigen::Upper>().solveInPlace(sv);
-        for (int i = 0; i < rows; ++i) y[i] = tv[i];
+        for (int i = 0; i < n; ++i) tv[i] = rhs[shared ? lq.perm[n - 1 - i] : n - 1 - i];
+        solveRegularizedTriangular(Sm, n, se, tv, tv + n);
+        for (int i = 0; i < n; ++i) y[i] = tv[n - 1 - i];
         std::fill_n(y + rows, ny - rows, 0.0);
-        applyQ(Tm, ny, rows, tau_t, y, false, work);
+        applyQ(Tq, ny, rows, tq, y, false, work);
       }
     }
     if (q > 0) applyQ(Nm, nf, q, tau_n, zf, false, work);

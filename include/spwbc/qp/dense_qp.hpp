@@ -93,6 +93,17 @@ struct WorkingSet {
 
 namespace detail {
 
+/// sqrt(a^2 + b^2) for a Givens rotation: the plain formula where no square can overflow or
+/// underflow to a wrong result (the larger magnitude in [1e-150, 1e150]; a smaller one that
+/// underflows only drops below the rounding of the larger), glibc's overflow-safe hypot
+/// otherwise (which costs several times as much: one call per rotation, rows x n per
+/// factorisation).
+inline double givensNorm(double a, double b) {
+  const double m = std::fmax(std::fabs(a), std::fabs(b));
+  if (m > 1e-150 && m < 1e150) return std::sqrt(a * a + b * b);
+  return std::hypot(a, b);
+}
+
 /// The Goldfarb-Idnani algorithm on views of a DenseQp's storage (capacities cap_n/e/i = NV,
 /// NE, NI; active sizes n_, ne_, ni_). Not a user type: DenseQp sets the views up once.
 class DenseQpCore {
@@ -151,7 +162,7 @@ class DenseQpCore {
         const double bj = row[j];
         if (bj == 0.0) continue;
         const double a = Lm(j, j);
-        const double h = std::hypot(a, bj);
+        const double h = givensNorm(a, bj);
         const double c = a / h, sn = bj / h;
         Lm(j, j) = h;
         double* __restrict lc = &Lm(0, j);

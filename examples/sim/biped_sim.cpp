@@ -94,7 +94,7 @@ struct Options {
   Scalar walk_height_offset = -0.03;  // [m] CoM height command relative to the start pose (docs/locomotion.md)
   Scalar wrench_weight = -1;      // weight of the contact-wrench task (< 0: the task's default)
   Scalar loop_force_weight = -1;  // weight of the loop-force minimisation (< 0: the task's default)
-  Scalar lift_height = 0.041;     // [m] swing apex (h of S2; the library's default is 0.08; docs/locomotion.md)
+  Scalar lift_height = 0.042;     // [m] swing apex (h of S2; the library's default is 0.08; docs/locomotion.md)
   Scalar walk_timing[2] = {-1, -1};  // walk gait period, stance [s] (< 0: GaitSettings' default)
   Scalar compute_delay = 0;       // > 0: each tick's command takes effect after its measured tick time × this factor
   int mpc_latency = 0;            // > 0: the MPC solved off the control tick, its solution used this many ticks later

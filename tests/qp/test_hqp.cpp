@@ -213,7 +213,8 @@ TEST(Hqp, WarmStartGivesColdSolution) {
     double eps, ftol, bound;
     const char* name;
   };
-  // bounds ~10x the measured worst (2.8e-10, 8.6e-11, 4.9e-12)
+  // bounds 3-14x the measured worst (6.3e-10, 3.7e-10, 2.9e-12); these tails move by several times
+  // with any change of rounding (eps-only directions), the bulk does not (median 1e-11)
   for (const Case c : {Case{false, 1e-8, 1e-9, 3e-9, "Hqp |xi_warm - xi_cold| (active-set warm start)"},
                        Case{true, 1e-8, 1e-9, 1e-9, "Hqp |xi_hot - xi_cold| (hot start, eps 1e-8)"},
                        Case{true, 1e-4, 1e-9, 5e-11, "Hqp |xi_hot - xi_cold| (hot start, eps 1e-4)"}}) {
@@ -313,6 +314,34 @@ TEST(Hqp, RegularizedTriangularSolveMatchesDenseQr) {
     worst.add((c.head(n) - ref).norm() / (cond * (ref.norm() + rhs.norm() / se)));
   }
   EXPECT_LE(worst.value(), 3e-15);
+}
+
+TEST(Hqp, HotStartRepairsOneWorkingSetChange) {
+  // Level 0's row z >= 0 is a hard row at level 1 (z = t): with t < 0 it becomes active, with t > 0
+  // inactive again. The hot start makes that one change itself (add, then drop, then add) instead
+  // of falling back: both levels hot on every later call, one working-set change per call, the
+  // active-set QP's solution. (With HqpSettings::hot_repairs = 0 level 1 falls back: checked.)
+  static Hqp<1, Level<0, 1>, Level<1, 0>> hot, cold;
+  for (auto* h : {&hot, &cold}) {
+    h->level<0>().D(0, 0) = 1.0;
+    h->level<0>().lo(0) = 0.0;
+    h->level<1>().A(0, 0) = 1.0;
+  }
+  for (int repairs : {3, 0}) {
+    hot.settings.hot_repairs = repairs;
+    hot.reset();
+    int call = 0;
+    for (double t : {1.0, -1.0, 1.0, -2.0}) {
+      hot.level<1>().b(0) = cold.level<1>().b(0) = t;
+      ASSERT_EQ(hot.solve(true), QpStatus::Optimal);
+      ASSERT_EQ(cold.solve(false), QpStatus::Optimal);
+      EXPECT_NEAR(hot.solution()(0), std::max(t, 0.0), 1e-7) << "t = " << t;  // eps = 1e-8 shrinks z = t
+      EXPECT_NEAR(hot.solution()(0), cold.solution()(0), 1e-12) << "t = " << t;
+      if (call++ == 0) continue;
+      EXPECT_EQ(hot.hotLevels(), repairs > 0 ? 2 : 1) << "t = " << t;
+      if (repairs > 0) EXPECT_EQ(hot.totalIterations(), 1) << "t = " << t;
+    }
+  }
 }
 
 TEST(Hqp, NonFiniteInputGivesStatusNotNaN) {

@@ -109,6 +109,14 @@ struct HqpSettings {
   /// level QP's KKT check at qp.kkt_tol; otherwise (or with false) the level runs the warm-started
   /// active-set QP.
   bool hot_start = true;
+  /// Working-set changes the hot start may make at one level before it falls back to the
+  /// active-set QP: a failed check that one change repairs (a multiplier of the wrong sign: drop
+  /// that row or bound; a violated row or bound: add it) is solved again with the change.
+  int hot_repairs = 3;
+  /// A failed check is repaired only when it finds at most this many wrong-sign multipliers and
+  /// violated rows or bounds together (more usually take more changes than hot_repairs allows,
+  /// and the attempts would only add to the fallback's time).
+  int hot_repair_candidates = 1;
   QpSettings qp;                 ///< settings of every level QP
 };
 
@@ -148,6 +156,7 @@ class HqpCore {
 
   int k_ = 0;
   int hot_levels_ = 0;
+  int hot_changes_ = 0;  ///< working-set changes of the last hotSolve()
   bool z_identity_ = true;
   int qr_rank_ = -1;  ///< rank of the current level's householderQr, -1: not factorised yet
   QpStatus status_ = QpStatus::NotSolved;
@@ -323,7 +332,9 @@ class HqpCore {
       QpStatus st = QpStatus::Optimal;
       const bool hot = warm && settings->hot_start && hotSolve(k, me, hard_rows, row, mine);
       if (hot) {
-        ++hot_levels_;  // res.iterations stays 0: no active-set change
+        ++hot_levels_;
+        res.iterations = hot_changes_;  // the working-set changes of its repairs
+        total_iterations_ += hot_changes_;
       } else {
         // Hessian [B^T B + eps I, 0; 0, I], gradient [-B^T c; 0]
         if (me > 0) {
@@ -413,6 +424,42 @@ class HqpCore {
   // hard rows and bounds with u >= 0. On success z is in zhot and `mine` is kept; otherwise
   // false and the caller runs the active-set QP.
   bool hotSolve(int k, int me, int hard_rows, int row, Side* mine) {
+    const DenseQpCore& q = *qp;
+    hot_changes_ = 0;
+    // The previous call's working set: sides of the rows and (Z = I only) of the simple bounds.
+    for (int v = 0; v < k; ++v) {
+      const Side s = z_identity_ ? mine[sum_ineq + v] : Side::Inactive;
+      fixed_side[v] = (s == Side::Lower && q.lb[v] > -kInf) || (s == Side::Upper && q.ub[v] < kInf) ? s : Side::Inactive;
+    }
+    for (int r = 0; r < row; ++r) {
+      const Side s = mine[row_id[r]];
+      row_side[r] = (s == Side::Lower && q.lo[r] > -kInf) || (s == Side::Upper && q.hi[r] < kInf) ? s : Side::Inactive;
+    }
+    // Solve on the working set; a failed check that one change of the working set can repair
+    // (drop the row or bound with the most negative multiplier, else add the most violated row or
+    // bound on its violated side) is repaired and the level solved again, at most hot_repairs
+    // times. The KKT check alone decides what is accepted.
+    for (int attempt = 0;; ++attempt) {
+      HotChange ch;
+      if (hotAttempt(k, me, hard_rows, row, ch)) break;
+      if (ch.kind == HotChange::None || attempt >= settings->hot_repairs) return false;
+      if (ch.kind == HotChange::Row) row_side[ch.index] = ch.side;
+      else fixed_side[ch.index] = ch.side;
+      hot_changes_ = attempt + 1;
+    }
+    storeWorkingSet(mine, row, row_side, fixed_side);  // accepted: the working set stays
+    return true;
+  }
+
+  // One working-set solve of hotSolve() and its KKT check: true if accepted; otherwise false, with
+  // the repairing change of the working set in ch (kind None: not repairable).
+  struct HotChange {
+    enum Kind { None, Row, Bound } kind = None;
+    int index = -1;
+    Side side = Side::Inactive;
+    double score = 0.0;  ///< negative multiplier / scaled violation of the candidate
+  };
+  bool hotAttempt(int k, int me, int hard_rows, int row, HotChange& ch) {
     DenseQpCore& q = *qp;
     const MatMap Cm = q.C.map();
     MatMap Mm = Mw.map();
@@ -420,25 +467,15 @@ class HqpCore {
     // Fixed variables (active simple bounds, Z = I only) and free ones.
     int nf = 0;
     for (int v = 0; v < k; ++v) {
-      Side s = z_identity_ ? mine[sum_ineq + v] : Side::Inactive;
-      zhot[v] = 0.0;
-      if (s == Side::Lower && q.lb[v] > -kInf) {
-        zhot[v] = q.lb[v];
-      } else if (s == Side::Upper && q.ub[v] < kInf) {
-        zhot[v] = q.ub[v];
-      } else {
-        s = Side::Inactive;
-        free_idx[nf++] = v;
-      }
-      fixed_side[v] = s;
+      const Side s = fixed_side[v];
+      zhot[v] = s == Side::Lower ? q.lb[v] : (s == Side::Upper ? q.ub[v] : 0.0);
+      if (s == Side::Inactive) free_idx[nf++] = v;
     }
     // Active hard rows (oriented: n^T z >= e) and the objective rows [B; active soft rows] (B and
     // c already are the top me rows of Mw, mvec).
     int qa = 0, nr = me;
     for (int r = 0; r < row; ++r) {
-      Side s = mine[row_id[r]];
-      if ((s == Side::Lower && !(q.lo[r] > -kInf)) || (s == Side::Upper && !(q.hi[r] < kInf))) s = Side::Inactive;
-      row_side[r] = s;
+      const Side s = row_side[r];
       if (s == Side::Inactive) continue;
       if (r < hard_rows) {
         if (qa >= k) return false;  // more active rows than variables: a dependent working set
@@ -487,16 +524,31 @@ class HqpCore {
     // wrong-sign multiplier accepted here moves xi along directions that only eps determines
     // (measured on recorded ticks: a tolerance of kkt_tol max(1, |u|) left xi 3e-3 (relative)
     // from the active-set QP's, exact signs 1e-6, which is the distance of either to the
-    // reference solver). A zero multiplier with a roundoff sign falls back to the QP.
+    // reference solver). A zero multiplier with a roundoff sign is dropped like a negative one.
+    // Candidate changes: `drop` (the most negative multiplier), `add` (the most violated row or
+    // bound, violation / ||row||).
+    HotChange drop, add;
+    int candidates = 0;
+    auto consider = [&candidates](HotChange& best, HotChange::Kind kind, int index, Side side, double score) {
+      ++candidates;
+      if (best.kind == HotChange::None || score > best.score) best = {kind, index, side, score};
+    };
     for (int j = 0; j < k; ++j) {
       if (fixed_side[j] == Side::Inactive) {
-        if (!(std::fabs(rd[j]) <= tol * sc)) return false;              // stationarity
-      } else if (!((fixed_side[j] == Side::Lower ? rd[j] : -rd[j]) >= 0.0)) {
-        return false;                                                    // bound multiplier sign
+        if (!(std::fabs(rd[j]) <= tol * sc)) return false;              // stationarity: not repairable
+      } else {
+        const double mu = fixed_side[j] == Side::Lower ? rd[j] : -rd[j];
+        if (!(mu >= 0.0) || mu == 0.0) {                                 // bound multiplier sign
+          if (!(mu <= 0.0)) return false;                                // NaN
+          consider(drop, HotChange::Bound, j, Side::Inactive, -mu);
+        }
       }
     }
     for (int a = 0; a < qa; ++a) {
-      if (!(uhot[a] >= 0.0)) return false;                               // row multiplier sign
+      if (!(uhot[a] > 0.0)) {                                            // row multiplier sign
+        if (!(uhot[a] <= 0.0)) return false;
+        consider(drop, HotChange::Row, act_row[a], Side::Inactive, -uhot[a]);
+      }
     }
     // Primal: inactive rows and bounds feasible to the active-set QP's own stopping rule
     // (QpSettings::feasibility_tol: violation / ||row|| <= tol max(1, |bound| / ||row||), what
@@ -523,29 +575,38 @@ class HqpCore {
       const bool lo_ok = !(lo > -kInf) || !below(val, lo, nrm);
       const bool hi_ok = !(hi < kInf) || !below(-val, -hi, nrm);
       const double base = tol * std::fmax(1.0, std::fmax(abs_sum, nrm));
+      const Side violated = !lo_ok ? Side::Lower : (!hi_ok ? Side::Upper : Side::Inactive);
+      const double violation = violated == Side::Lower ? (lo - val) / nrm : (val - hi) / nrm;
       if (r < hard_rows) {
-        if (!lo_ok || !hi_ok) return false;
+        if (violated != Side::Inactive) {
+          if (s != Side::Inactive) return false;  // an active row violated: numerical, not repairable
+          consider(add, HotChange::Row, r, violated, violation);
+        }
         if (s == Side::Lower && !(std::fabs(val - lo) <= std::fmax(base, tol * std::fabs(lo)))) return false;
         if (s == Side::Upper && !(std::fabs(val - hi) <= std::fmax(base, tol * std::fabs(hi)))) return false;
       } else {
-        if (s == Side::Inactive && (!lo_ok || !hi_ok)) return false;
+        if (s == Side::Inactive && violated != Side::Inactive) consider(add, HotChange::Row, r, violated, violation);
         // An active soft row's slack is its multiplier (Lower: u = lo - val, Upper: u = val - hi):
         // its sign is required exactly, like the other multipliers. (With the row kept active, a
         // row that no longer binds sits at val - lo = O(eps) on the wrong side, inside any
         // feasibility tolerance, while the optimum can be O(1) away.)
-        if (s == Side::Lower && !(lo - val >= 0.0)) return false;
-        if (s == Side::Upper && !(val - hi >= 0.0)) return false;
+        if (s == Side::Lower && !(lo - val >= 0.0)) consider(drop, HotChange::Row, r, Side::Inactive, val - lo);
+        if (s == Side::Upper && !(val - hi >= 0.0)) consider(drop, HotChange::Row, r, Side::Inactive, hi - val);
       }
     }
     if (z_identity_) {
       for (int v = 0; v < k; ++v) {
         if (fixed_side[v] != Side::Inactive) continue;
-        if (q.lb[v] > -kInf && below(zhot[v], q.lb[v], 1.0)) return false;
-        if (q.ub[v] < kInf && below(-zhot[v], -q.ub[v], 1.0)) return false;
+        if (q.lb[v] > -kInf && below(zhot[v], q.lb[v], 1.0)) consider(add, HotChange::Bound, v, Side::Lower, q.lb[v] - zhot[v]);
+        else if (q.ub[v] < kInf && below(-zhot[v], -q.ub[v], 1.0)) consider(add, HotChange::Bound, v, Side::Upper, zhot[v] - q.ub[v]);
       }
     }
-    storeWorkingSet(mine, row, row_side, fixed_side);  // accepted: the working set stays
-    return true;
+    ch = drop.kind != HotChange::None ? drop : add;
+    if (candidates > settings->hot_repair_candidates) {  // more than one change away: the QP's work
+      ch = HotChange{};
+      return false;
+    }
+    return ch.kind == HotChange::None;
   }
 
   // Householder QR with column pivoting of B^T (k x me) in qr, all min(k, me) steps (column order

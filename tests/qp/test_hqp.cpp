@@ -344,6 +344,43 @@ TEST(Hqp, HotStartRepairsOneWorkingSetChange) {
   }
 }
 
+TEST(Hqp, HotStartRepairsStayWithinTheIterationBudget) {
+  // Found in review: the repairs are active-set changes and count against max_total_iterations.
+  // With a budget of 0 the row that becomes active cannot be added by a repair: the level falls
+  // back to the active-set QP, which reports MaxIterations like the cold solve (not Optimal).
+  static Hqp<1, Level<0, 1>, Level<1, 0>> hot, cold;
+  for (auto* h : {&hot, &cold}) {
+    h->level<0>().D(0, 0) = 1.0;
+    h->level<0>().lo(0) = 0.0;
+    h->level<1>().A(0, 0) = 1.0;
+    h->level<1>().b(0) = 1.0;
+  }
+  ASSERT_EQ(hot.solve(true), QpStatus::Optimal);
+  hot.settings.max_total_iterations = cold.settings.max_total_iterations = 0;
+  hot.level<1>().b(0) = cold.level<1>().b(0) = -1.0;
+  EXPECT_EQ(cold.solve(false), QpStatus::MaxIterations);
+  EXPECT_EQ(hot.solve(true), QpStatus::MaxIterations);
+}
+
+TEST(Hqp, HotStartAcceptsExactZeroMultipliers) {
+  // Found in review: two bounds active at z = 0 whose multipliers are exactly 0 (the task's
+  // optimum sits on them) satisfy the optimality conditions; the hot start keeps them (both
+  // levels hot, no change) instead of counting them as defects and falling back on every call.
+  static Hqp<3, Level<0, 1>, Level<2, 0>> h;
+  h.level<1>().A.setZero();
+  h.level<1>().A(0, 0) = h.level<1>().A(1, 1) = 1.0;
+  h.lb(0) = h.lb(1) = 0.0;
+  for (double t : {-1.0, 0.0, 0.0, -1.0, 0.0}) {
+    h.level<1>().b.setConstant(t);
+    ASSERT_EQ(h.solve(true), QpStatus::Optimal);
+    EXPECT_NEAR(h.solution()(0), 0.0, 1e-12);
+    if (t == 0.0) {
+      EXPECT_EQ(h.hotLevels(), 2);
+      EXPECT_EQ(h.totalIterations(), 0);
+    }
+  }
+}
+
 TEST(Hqp, NonFiniteInputGivesStatusNotNaN) {
   std::mt19937 rng(spwbc::test::kSeed + 40);
   auto& h = shared();

@@ -439,10 +439,13 @@ class HqpCore {
     // (drop the row or bound with the most negative multiplier, else add the most violated row or
     // bound on its violated side) is repaired and the level solved again, at most hot_repairs
     // times. The KKT check alone decides what is accepted.
+    // Each repair is an active-set change: within the level's and the solve's iteration budgets.
+    const int repairs = std::min({settings->hot_repairs, settings->qp.max_iterations,
+                                  settings->max_total_iterations - total_iterations_});
     for (int attempt = 0;; ++attempt) {
       HotChange ch;
       if (hotAttempt(k, me, hard_rows, row, ch)) break;
-      if (ch.kind == HotChange::None || attempt >= settings->hot_repairs) return false;
+      if (ch.kind == HotChange::None || attempt >= repairs) return false;
       if (ch.kind == HotChange::Row) row_side[ch.index] = ch.side;
       else fixed_side[ch.index] = ch.side;
       hot_changes_ = attempt + 1;
@@ -524,7 +527,8 @@ class HqpCore {
     // wrong-sign multiplier accepted here moves xi along directions that only eps determines
     // (measured on recorded ticks: a tolerance of kkt_tol max(1, |u|) left xi 3e-3 (relative)
     // from the active-set QP's, exact signs 1e-6, which is the distance of either to the
-    // reference solver). A zero multiplier with a roundoff sign is dropped like a negative one.
+    // reference solver). A negative multiplier, however small, is a defect (dropped by a repair);
+    // an exact zero satisfies the conditions.
     // Candidate changes: `drop` (the most negative multiplier), `add` (the most violated row or
     // bound, violation / ||row||).
     HotChange drop, add;
@@ -538,14 +542,14 @@ class HqpCore {
         if (!(std::fabs(rd[j]) <= tol * sc)) return false;              // stationarity: not repairable
       } else {
         const double mu = fixed_side[j] == Side::Lower ? rd[j] : -rd[j];
-        if (!(mu >= 0.0) || mu == 0.0) {                                 // bound multiplier sign
+        if (!(mu >= 0.0)) {                                              // bound multiplier sign
           if (!(mu <= 0.0)) return false;                                // NaN
           consider(drop, HotChange::Bound, j, Side::Inactive, -mu);
         }
       }
     }
     for (int a = 0; a < qa; ++a) {
-      if (!(uhot[a] > 0.0)) {                                            // row multiplier sign
+      if (!(uhot[a] >= 0.0)) {                                           // row multiplier sign
         if (!(uhot[a] <= 0.0)) return false;
         consider(drop, HotChange::Row, act_row[a], Side::Inactive, -uhot[a]);
       }

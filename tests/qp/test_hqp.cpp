@@ -316,17 +316,25 @@ TEST(Hqp, RegularizedTriangularSolveMatchesDenseQr) {
   EXPECT_LE(worst.value(), 3e-15);
 }
 
+// One variable: level 0's row z >= 0, level 1's task z = b (b set by the test): with b < 0 the row
+// becomes an active hard row of level 1.
+namespace {
+using RowThatTurnsActive = Hqp<1, Level<0, 1>, Level<1, 0>>;
+void setRowThatTurnsActive(RowThatTurnsActive& h) {
+  h.level<0>().D(0, 0) = 1.0;
+  h.level<0>().lo(0) = 0.0;
+  h.level<1>().A(0, 0) = 1.0;
+}
+}  // namespace
+
 TEST(Hqp, HotStartRepairsOneWorkingSetChange) {
   // Level 0's row z >= 0 is a hard row at level 1 (z = t): with t < 0 it becomes active, with t > 0
   // inactive again. The hot start makes that one change itself (add, then drop, then add) instead
   // of falling back: both levels hot on every later call, one working-set change per call, the
   // active-set QP's solution. (With HqpSettings::hot_repairs = 0 level 1 falls back: checked.)
-  static Hqp<1, Level<0, 1>, Level<1, 0>> hot, cold;
-  for (auto* h : {&hot, &cold}) {
-    h->level<0>().D(0, 0) = 1.0;
-    h->level<0>().lo(0) = 0.0;
-    h->level<1>().A(0, 0) = 1.0;
-  }
+  static RowThatTurnsActive hot, cold;
+  setRowThatTurnsActive(hot);
+  setRowThatTurnsActive(cold);
   for (int repairs : {3, 0}) {
     hot.settings.hot_repairs = repairs;
     hot.reset();
@@ -348,13 +356,10 @@ TEST(Hqp, HotStartRepairsStayWithinTheIterationBudget) {
   // Found in review: the repairs are active-set changes and count against max_total_iterations.
   // With a budget of 0 the row that becomes active cannot be added by a repair: the level falls
   // back to the active-set QP, which reports MaxIterations like the cold solve (not Optimal).
-  static Hqp<1, Level<0, 1>, Level<1, 0>> hot, cold;
-  for (auto* h : {&hot, &cold}) {
-    h->level<0>().D(0, 0) = 1.0;
-    h->level<0>().lo(0) = 0.0;
-    h->level<1>().A(0, 0) = 1.0;
-    h->level<1>().b(0) = 1.0;
-  }
+  static RowThatTurnsActive hot, cold;
+  setRowThatTurnsActive(hot);
+  setRowThatTurnsActive(cold);
+  hot.level<1>().b(0) = cold.level<1>().b(0) = 1.0;
   ASSERT_EQ(hot.solve(true), QpStatus::Optimal);
   hot.settings.max_total_iterations = cold.settings.max_total_iterations = 0;
   hot.level<1>().b(0) = cold.level<1>().b(0) = -1.0;

@@ -272,6 +272,9 @@ class HqpCore {
       cv = vmap(lv.b, me);
       cv.noalias() -= Am * xv;
     }
+    // The null-space update's pivoted QR of B^T, run to completion: factorised before the level
+    // solve, it is also the LQ form of the hot start's task when no row of the level is active.
+    qr_rank_ = me > 0 && I + 1 < num_levels && k > 0 ? householderQr(me, k) : -1;
     const int nq = k + mi;
     if (nq > 0) {
       DenseQpCore& q = *qp;
@@ -325,10 +328,6 @@ class HqpCore {
       }
       q.setDimensions(nq, 0, row);
       Side* mine = levelWs(I);
-      // The null-space update's pivoted QR of B^T, run to completion: factorised before the level
-      // solve, it is also the LQ form of the hot start's task when no row of the level is active.
-      qr_rank_ = -1;
-      if (me > 0 && I + 1 < num_levels && k > 0) qr_rank_ = householderQr(me, k);
       QpStatus st = QpStatus::Optimal;
       const bool hot = warm && settings->hot_start && hotSolve(k, me, hard_rows, row, mine);
       if (hot) {
@@ -404,7 +403,6 @@ class HqpCore {
       if (I + 1 < num_levels && k > 0) {
         const bool was_identity = z_identity_;
         z_identity_ = false;  // Z is written by nullspaceUpdate (from the identity when it was one)
-        if (qr_rank_ < 0) qr_rank_ = householderQr(me, k);  // (levels without QP variables: nq = 0)
         const int rank = nullspaceUpdate(qr_rank_, k, was_identity);
         res.rank = rank;
         k_ = k - rank;
@@ -426,15 +424,13 @@ class HqpCore {
   bool hotSolve(int k, int me, int hard_rows, int row, Side* mine) {
     const DenseQpCore& q = *qp;
     hot_changes_ = 0;
-    // The previous call's working set: sides of the rows and (Z = I only) of the simple bounds.
-    for (int v = 0; v < k; ++v) {
-      const Side s = z_identity_ ? mine[sum_ineq + v] : Side::Inactive;
-      fixed_side[v] = (s == Side::Lower && q.lb[v] > -kInf) || (s == Side::Upper && q.ub[v] < kInf) ? s : Side::Inactive;
-    }
-    for (int r = 0; r < row; ++r) {
-      const Side s = mine[row_id[r]];
-      row_side[r] = (s == Side::Lower && q.lo[r] > -kInf) || (s == Side::Upper && q.hi[r] < kInf) ? s : Side::Inactive;
-    }
+    // The previous call's working set: sides of the rows and (Z = I only) of the simple bounds,
+    // each kept only where that side's bound is finite.
+    auto finiteSide = [](Side s, double lo, double hi) {
+      return (s == Side::Lower && lo > -kInf) || (s == Side::Upper && hi < kInf) ? s : Side::Inactive;
+    };
+    for (int v = 0; v < k; ++v) fixed_side[v] = finiteSide(z_identity_ ? mine[sum_ineq + v] : Side::Inactive, q.lb[v], q.ub[v]);
+    for (int r = 0; r < row; ++r) row_side[r] = finiteSide(mine[row_id[r]], q.lo[r], q.hi[r]);
     // Solve on the working set; a failed check that one change of the working set can repair
     // (drop the row or bound with the most negative multiplier, else add the most violated row or
     // bound on its violated side) is repaired and the level solved again, at most hot_repairs
@@ -494,9 +490,10 @@ class HqpCore {
       }
     }
     auto normal = [&](int a, int j) { return (act_side[a] == Side::Upper ? -1.0 : 1.0) * Cm(act_row[a], j); };
-    // The task's LQ form from the null-space update's QR (P = B: no active row, bound or soft row)
+    // The task's LQ form from the null-space update's QR (the solve uses it when P = B: no active
+    // row, bound or soft row)
     PivotedLq lq;
-    if (qr_rank_ >= 0 && qa == 0 && nf == k && nr == me) lq = {qr, tau, qr_perm, me};
+    if (qr_rank_ >= 0) lq = {qr, tau, qr_perm, me};
     if (!lsq->solve(Mm, mvec, nr, k, normal, ehot, qa, free_idx, nf, eps, zhot, uhot, lq)) return false;
     // Stationarity: rd = g - N u (g = M^T (M z - m) + eps z), its scale
     // max(1, || |M|^T (|M||z| + |m|) + eps |z| + |N||u| ||_inf), and the bound multipliers.

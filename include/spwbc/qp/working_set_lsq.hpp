@@ -153,8 +153,8 @@ inline void applyReflectorsRight(MatMap X, int rows, int n, const MatMap& qr, co
 /// A pivoted QR of the task's transpose computed by the caller, P^T Pi = Q_T R_T (reflectors
 /// below the diagonal of qr, coefficients tau, column order perm: column i of P^T Pi is column
 /// perm[i] of P^T; `rows` steps, all of them): with it the LQ form P = Pi [L 0] Q_T^T,
-/// L = R_T^T, is not factorised again. Usable when P is the whole objective M (no active row or
-/// bound): rows == M's rows < its columns.
+/// L = R_T^T, is not factorised again. solve() uses it only when P is the whole objective M (no
+/// active row or bound, rows == M's rows < its columns).
 struct PivotedLq {
   MatView qr;
   const double* tau = nullptr;

@@ -4,9 +4,12 @@
 /// the tick read, so that a simulated run can be replayed tick by tick outside the simulator
 /// (biped_sim --record FILE writes one; bench_rd_vs_fd --replay=FILE times and checks it).
 ///
-/// File: a RecordHeader, then per tick the doubles of recordFields() in host byte order: mode,
+/// File: a RecordHeader, then per tick the doubles of recordFields() in host byte order (mode,
 /// q (NQ), v (NV), per frame R (row-major 9), p (3), twist (6), accel (6), per contact wrench (6),
-/// posture q (NQ) and v (NV), CoM p (3), twist (6), accel (6).
+/// posture q (NQ) and v (NV), CoM p (3), twist (6), accel (6)) and one more: the contact-wrench
+/// task's weight of the tick (ContactWrenchTracking::weight; < 0: the task's default), which a
+/// replay sets so that it solves the problems the run solved (files of version 1, without it, read
+/// as the task's default).
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -18,7 +21,7 @@
 namespace spwbc::examples {
 
 struct RecordHeader {
-  char magic[8] = {'S', 'P', 'W', 'B', 'R', 'E', 'C', '1'};
+  char magic[8] = {'S', 'P', 'W', 'B', 'R', 'E', 'C', '2'};
   char robot[16] = {};
   std::int32_t nq = 0, nv = 0, nf = 0, nct = 0;
 };
@@ -63,12 +66,14 @@ class StateRecorder {
     h.nct = D::Contacts::N;
     return std::fwrite(&h, sizeof h, 1, f_) == 1;
   }
-  void write(const Vec<D::Tree::NQ>& q, const Vec<D::Tree::NV>& v, const wbc::References<D>& r) {
+  void write(const Vec<D::Tree::NQ>& q, const Vec<D::Tree::NV>& v, const wbc::References<D>& r,
+             double wrench_weight = -1.0) {
     if (!f_) return;
     const double mode = r.mode;
     recordFields(mode, q, v, r, [&](const double* p, int n) {
       ok_ = ok_ && std::fwrite(p, sizeof(double), std::size_t(n), f_) == std::size_t(n);
     });
+    ok_ = ok_ && std::fwrite(&wrench_weight, sizeof(double), 1, f_) == 1;
     ++count_;
   }
   /// Flushes and closes; false if any write failed.
@@ -94,10 +99,11 @@ struct RecordedTick {
   Vec<D::Tree::NQ> q;
   Vec<D::Tree::NV> v;
   wbc::References<D> ref;
+  double wrench_weight = -1.0;  ///< ContactWrenchTracking::weight of the tick (< 0: the task's default)
 };
 
 /// Reads a recording of robot `robot`; false with a message in `error` on a missing file, another
-/// robot or sizes that differ from D's.
+/// robot, an unknown format version or sizes that differ from D's.
 template <class D>
 bool readRecord(const std::string& path, const char* robot, std::vector<RecordedTick<D>>& out, std::string& error) {
   std::FILE* f = std::fopen(path.c_str(), "rb");
@@ -106,7 +112,10 @@ bool readRecord(const std::string& path, const char* robot, std::vector<Recorded
     return false;
   }
   RecordHeader h, expect;
-  const bool header_ok = std::fread(&h, sizeof h, 1, f) == 1 && std::memcmp(h.magic, expect.magic, 8) == 0;
+  const bool read_ok = std::fread(&h, sizeof h, 1, f) == 1;
+  // version 1 (magic ...1) has no per-tick weight: its ticks ran at the task's default
+  const bool v1 = read_ok && std::memcmp(h.magic, expect.magic, 7) == 0 && h.magic[7] == '1';
+  const bool header_ok = read_ok && (v1 || std::memcmp(h.magic, expect.magic, 8) == 0);
   if (!header_ok || std::strncmp(h.robot, robot, sizeof h.robot) != 0 || h.nq != D::Tree::NQ || h.nv != D::Tree::NV ||
       h.nf != D::Frames::N || h.nct != D::Contacts::N) {
     error = path + ": not a recording of " + robot;
@@ -120,6 +129,7 @@ bool readRecord(const std::string& path, const char* robot, std::vector<Recorded
     recordFields(mode, t.q, t.v, t.ref, [&](double* p, int n) {
       ok = ok && std::fread(p, sizeof(double), std::size_t(n), f) == std::size_t(n);
     });
+    if (!v1) ok = ok && std::fread(&t.wrench_weight, sizeof(double), 1, f) == 1;
     if (!ok) break;
     t.ref.mode = int(mode);
     out.push_back(t);

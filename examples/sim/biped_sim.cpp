@@ -93,11 +93,13 @@ struct Options {
   Scalar swing_gains[4] = {400, 40, 200, 30};  // kp_lin, kd_lin, kp_ang, kd_ang of the swing-foot task
   Scalar walk_height_offset = -0.03;  // [m] CoM height command relative to the start pose (docs/locomotion.md)
   Scalar wrench_weight = -1;      // weight of the contact-wrench task (< 0: the task's default)
+  Scalar run_wrench_weight = 0.2;  // --walk: that weight while the gait has flight phases (< 0: as in the other gaits)
   Scalar loop_force_weight = -1;  // weight of the loop-force minimisation (< 0: the task's default)
   Scalar lift_height = 0.042;     // [m] swing apex (h of S2; the library's default is 0.08; docs/locomotion.md)
   Scalar walk_timing[2] = {-1, -1};  // walk gait period, stance [s] (< 0: GaitSettings' default)
   Scalar compute_delay = 0;       // > 0: each tick's command takes effect after its measured tick time × this factor
   int mpc_latency = 0;            // > 0: the MPC solved off the control tick, its solution used this many ticks later
+  bool constant_height = false;   // the MPC's reference height constant in every gait (P1 only, no P2)
   Scalar contact_height = 0;      // [m] > 0: a swing sole lower than this counts as touched down (0: schedule only)
   Scalar swing_pd[2] = {300, 10};  // drive PD of the swing leg on SPIK references of the swing trajectory (0: off)
   Scalar roll_gate = 0.6;          // [rad/s] > 0: a stance sole turning faster is not a fixed contact point (0: off)
@@ -243,6 +245,8 @@ struct LogRow {
   float vmax_act;          // max |v| over the actuated joints (reading) [rad/s]
   float foot[2][3];        // foot (ankle-roll body) origins, world [m] (MuJoCo)
   float force[2][3];       // the controller's contact forces per foot, world [N]
+  float force_ref[2][3];   // their references (the MPC's f^mpc with --walk), world [N]
+  float com_vel[3];        // whole-body CoM velocity Jcom v from the controller's state, world [m/s]
   float min_lambda_c;      // smallest friction-pyramid coefficient of the DS solution [N]
   int status, qp_status, fallback, motor_limit_exceeded, qp_iterations, safe_mode, event;
   int mode;                // contact mode of the tick (wbc::ContactPhase: DS 0, LS 1, RS 2, NS 3)
@@ -304,6 +308,7 @@ bool parse(int argc, char** argv, Options& o) {
     else if (a == "--compute-delay") o.compute_delay = std::atof(next("factor"));
     else if (a == "--hqp-active-set") o.hqp_active_set = true;
     else if (a == "--mpc-latency") o.mpc_latency = std::atoi(next("ticks"));
+    else if (a == "--constant-height") o.constant_height = true;
     else if (a == "--swing-pd") {
       if (std::sscanf(next("KP,KD"), "%lf,%lf", &o.swing_pd[0], &o.swing_pd[1]) != 2) return false;
     }
@@ -311,6 +316,7 @@ bool parse(int argc, char** argv, Options& o) {
       if (std::sscanf(next("PERIOD,STANCE"), "%lf,%lf", &o.walk_timing[0], &o.walk_timing[1]) != 2) return false;
     }
     else if (a == "--wrench-weight") o.wrench_weight = std::atof(next("weight"));
+    else if (a == "--run-wrench-weight") o.run_wrench_weight = std::atof(next("weight"));
     else if (a == "--loop-force-weight") o.loop_force_weight = std::atof(next("weight"));
     else if (a == "--body-gains") {
       const char* g = next("KP_LIN,KD_LIN,KP_ANG,KD_ANG");
@@ -321,8 +327,8 @@ bool parse(int argc, char** argv, Options& o) {
       std::puts("biped_sim [--robot biped|humanoid] [--controller rd|fd|dmc] [--duration S] [--out DIR] [--no-disturbances] [--quick]\n"
                 "          [--ground-truth] [--check-estimate] [--ground-prior SIGMA] [--roll-gate W] [--world-reference] [--record FILE]\n"
                 "          [--walk] [--walk-speed V] [--yaw-rate W] [--lift-height H] [--walk-timing T,TST] [--walk-height DZ]\n"
-                "          [--swing-gains KP_LIN,KD_LIN,KP_ANG,KD_ANG] [--wrench-weight W] [--loop-force-weight W]\n"
-                "          [--contact-height H] [--compute-delay F] [--mpc-latency TICKS] [--swing-pd KP,KD] [--hqp-active-set]\n"
+                "          [--swing-gains KP_LIN,KD_LIN,KP_ANG,KD_ANG] [--wrench-weight W] [--run-wrench-weight W] [--loop-force-weight W]\n"
+                "          [--contact-height H] [--compute-delay F] [--mpc-latency TICKS] [--constant-height] [--swing-pd KP,KD] [--hqp-active-set]\n"
                 "          [--drop-height M] [--body-gains KP_LIN,KD_LIN,KP_ANG,KD_ANG] [--floor-friction MU]\n"
                 "          [--render DIR] [--render-fps F]");
       std::exit(0);
@@ -434,6 +440,12 @@ int run(const Options& opt) {
   const wbc::PdGains swing_gains = pdGains(opt.swing_gains);
   ctrl->setSwingGains(swing_gains);
   ctrl->setLevel2Weights(opt.wrench_weight, opt.loop_force_weight);
+  // The contact-wrench weight of each tick: in a gait with flight phases --run-wrench-weight (0.2;
+  // docs/locomotion.md, "The run's speed": at the task's 1e-2 the swing task took the running
+  // stance's propulsion, the WBC's net forward force over a stance ~0 where the MPC planned
+  // +100-240 N, and the run reached 1.3 of 1.6 m/s), else --wrench-weight or the task's default.
+  const Scalar base_wrench_weight = opt.wrench_weight >= 0 ? opt.wrench_weight : wbc::ContactWrenchTracking{}.weight;
+  Scalar wrench_weight = base_wrench_weight;
 
   // Locomotion (--walk): the planner (gait schedule, footholds, centroidal MPC at 100 Hz, swing
   // trajectories) gives each tick's contact mode, body and swing-foot references and the contact
@@ -478,6 +490,7 @@ int run(const Options& opt) {
     planner.mpc.settings.friction = params.friction[0];
     lcmd.height = c0.z() - ground + opt.walk_height_offset;
     planner.swing_settings.lift_height = opt.lift_height;
+    planner.settings.flight_height_reference = !opt.constant_height;
     if (opt.walk_timing[0] > 0) planner.schedule.settings.walk = {opt.walk_timing[0], opt.walk_timing[1]};
     if (opt.mpc_latency > 0) {
       planner.settings.external_mpc = true;
@@ -670,6 +683,12 @@ int run(const Options& opt) {
         }
       }
       locomotion::writeReferences<D>(lrefs, R::pelvis_frame, ref);
+      const Scalar w = planner.schedule.timing().flight() > 0 && opt.run_wrench_weight >= 0 ? opt.run_wrench_weight
+                                                                                           : base_wrench_weight;
+      if (w != wrench_weight) {
+        wrench_weight = w;
+        ctrl->setLevel2Weights(w, -1);
+      }
       ++phase_ticks[std::size_t(ref.mode)];
       for (int sd = 0; sd < 2; ++sd)  // swing tracking on the controller's state (last tick's motion)
         if (!wbc::inContact(lrefs.phase, sd)) max_foot_err = std::max(max_foot_err, (lrefs.foot[sd].p - lm.sole[sd]).norm());
@@ -692,7 +711,7 @@ int run(const Options& opt) {
     if (busy) ++skipped_ticks;
     const bool computed = !safety.engaged() && !busy;
     if (computed) {
-      recorder.write(q, v, ref);
+      recorder.write(q, v, ref, wrench_weight);
       const auto c0 = std::chrono::steady_clock::now();
       const wbc::WbcStatus st = ctrl->tick(q, v, ref, out);
       const auto c1 = std::chrono::steady_clock::now();
@@ -869,7 +888,15 @@ int run(const Options& opt) {
     row.min_lambda_c = float(ctrl->minContactCoefficient());
     row.vmax_act = float(s.v_act.cwiseAbs().maxCoeff());
     for (int sd = 0; sd < 2; ++sd)
-      for (int i = 0; i < 3; ++i) row.force[sd][i] = float(out.wrench[sd][3 + i]);
+      for (int i = 0; i < 3; ++i) {
+        row.force[sd][i] = float(out.wrench[sd][3 + i]);
+        row.force_ref[sd][i] = float(ref.wrench[std::size_t(sd)][3 + i]);
+      }
+    {
+      jacobianCenterOfMass(model, data, q);
+      const Vector3 vc = data.Jcom * v;
+      for (int i = 0; i < 3; ++i) row.com_vel[i] = float(vc[i]);
+    }
     for (int sd = 0; sd < 2; ++sd)
       for (int i = 0; i < 3; ++i)
         row.foot[sd][i] = float(robot.mjDataPtr()->xpos[3 * robot.mjBody(R::foot_body[sd]) + i]);
@@ -1045,7 +1072,8 @@ int run(const Options& opt) {
       for (int k = 0; k < Map::NS; ++k)
         std::fprintf(f, ",tau_serial_%s", model.names[std::size_t(Tree::bodyOfV(Map::serial_v[std::size_t(k)]))]);
       std::fprintf(f, ",tick_us,vmax_act,l_foot_x,l_foot_y,l_foot_z,r_foot_x,r_foot_y,r_foot_z,l_fx,l_fy,l_fz,r_fx,r_fy,r_fz,min_lambda_c,status,qp_status,fallback,motor_limit_exceeded,qp_iterations,safe_mode,event,mode,v_cmd,l_sole_x,l_sole_y,l_sole_z,r_sole_x,r_sole_y,r_sole_z,l_sole_ref_x,l_sole_ref_y,l_sole_ref_z,r_sole_ref_x,r_sole_ref_y,r_sole_ref_z,"
-                      "l_ankle_q,l_ankle_v,l_ankle_q_ref,l_ankle_v_ref,r_ankle_q,r_ankle_v,r_ankle_q_ref,r_ankle_v_ref\n");
+                      "l_ankle_q,l_ankle_v,l_ankle_q_ref,l_ankle_v_ref,r_ankle_q,r_ankle_v,r_ankle_q_ref,r_ankle_v_ref,"
+                      "l_fx_ref,l_fy_ref,l_fz_ref,r_fx_ref,r_fy_ref,r_fz_ref,com_vx,com_vy,com_vz\n");
       for (const LogRow& w : log) {
         std::fprintf(f, "%.4f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g", w.t, w.p[0], w.p[1], w.p[2],
                      w.p_ref[0], w.p_ref[1], w.p_ref[2], w.roll, w.pitch, w.yaw, w.vel[0], w.vel[1], w.vel[2]);
@@ -1065,6 +1093,9 @@ int run(const Options& opt) {
             for (int i = 0; i < 3; ++i) std::fprintf(f, ",%.6g", (*a)[sd][i]);
         for (int sd = 0; sd < 2; ++sd)
           for (int i = 0; i < 4; ++i) std::fprintf(f, ",%.7g", w.ankle[sd][i]);
+        for (int sd = 0; sd < 2; ++sd)
+          for (int i = 0; i < 3; ++i) std::fprintf(f, ",%.5g", w.force_ref[sd][i]);
+        for (int i = 0; i < 3; ++i) std::fprintf(f, ",%.6g", w.com_vel[i]);
         std::fprintf(f, "\n");
       }
       std::fclose(f);

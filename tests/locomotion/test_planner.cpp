@@ -7,6 +7,9 @@
 #include "srb_sim.hpp"
 #include "test_utils.hpp"
 
+#include <limits>
+#include <numbers>
+
 // The file's own scope: the layer's tests share one unity-built translation unit.
 namespace test_planner {
 
@@ -198,5 +201,64 @@ TEST(Planner, ExternalMpcUsesEachSolutionAtItsAge) {
       EXPECT_LT(w_inline.value(), 1e-12);  // same problems, same solver: measured 0 (bit for bit)
     }
   }
+}
+
+// P2, the reference height of a gait with flight phases, checked by finite differences and a
+// ballistic flight computed here: ż is dz/dt (central differences of z), z and ż are continuous at
+// touchdown and lift-off, a point leaving at the lift-off state under gravity alone reaches the
+// touchdown state after T_f, the stance's mean vertical acceleration (from differenced heights)
+// carries the weight over the stride, g T / (2 T_st) - g, and the stance swings ±a/2 about h.
+// Without flight phases the reference is the constant height of P1.
+TEST(Planner, FlightHeightReferenceIsBallisticAndCarriesTheWeight) {
+  const GaitTiming run{0.6, 0.22};
+  const Scalar g = 9.81, h = 0.9, half = 0.3, tst = 0.22, tf = 0.08;
+  const Scalar v0 = 0.5 * g * tf, a = v0 * tst / std::numbers::pi;
+  auto at = [&](Scalar t) { return flightHeightReference(run, t, h, g); };
+  const Scalar d = 1e-6;
+  Scalar worst_rate = 0, worst_acc = 0, zmin = 1e9, zmax = -1e9;
+  for (int k = 0; k < 600; ++k) {
+    const Scalar t = half * 7 + 1e-4 + (half - 2e-4) * k / 599.0;  // the 8th stance and the flight after it
+    const Scalar tau = std::fmod(t, half);
+    if (std::abs(tau - tst) < 2 * d) continue;  // not across the lift-off
+    worst_rate = std::max(worst_rate, std::abs((at(t + d).z - at(t - d).z) / (2 * d) - at(t).zdot));
+    if (tau > tst) worst_acc = std::max(worst_acc, std::abs((at(t + d).zdot - at(t - d).zdot) / (2 * d) + g));
+  }
+  for (int k = 0; k <= 22000; ++k) {  // the stance, touchdown and lift-off included, every 10 µs
+    const Scalar z = at(half * 7 + tst * k / 22000.0).z;
+    zmin = std::min(zmin, z), zmax = std::max(zmax, z);
+  }
+  // the lift-off state, then a ballistic flight of T_f computed here
+  const HeightReference lo = at(half * 7 + tst), td = at(half * 8);
+  const Scalar z_land = lo.z + lo.zdot * tf - 0.5 * g * tf * tf, zd_land = lo.zdot - g * tf;
+  const HeightReference lo_m = at(half * 7 + tst - 1e-9), td_m = at(half * 8 - 1e-9);
+  // the mean stance acceleration from one-sided differences of z at both ends of the stance
+  const Scalar t0 = half * 7;
+  const Scalar rate0 = (at(t0 + 2 * d).z - at(t0).z) / (2 * d);
+  const Scalar rate1 = (at(t0 + tst).z - at(t0 + tst - 2 * d).z) / (2 * d);
+  const Scalar mean_acc = (rate1 - rate0) / tst, weight_acc = g * run.period / (2 * tst) - g;
+  std::printf("[ measured ] P2: |zdot - dz/dt| %.2e m/s, flight |zddot + g| %.2e m/s^2, landing %.2e m / %.2e m/s, "
+              "stance mean acceleration %.7f vs %.7f m/s^2 (%.1e), stance z in [%.5f, %.5f] (h -+ a/2: %.5f, %.5f)\n",
+              worst_rate, worst_acc, std::abs(z_land - td.z), std::abs(zd_land - td.zdot), mean_acc, weight_acc,
+              std::abs(mean_acc - weight_acc), zmin, zmax, h - 0.5 * a, h + 0.5 * a);
+  // central differences: truncation d^2 |z'''| / 6 ~ 1e-12 and rounding 1e-16 / d ~ 1e-10
+  EXPECT_LT(worst_rate, 1e-9);  // measured 1.5e-10
+  EXPECT_LT(worst_acc, 1e-8);   // rounding of differenced velocities, 1e-16 |zdot| / d: measured 1.4e-9
+  EXPECT_LT(std::abs(z_land - td.z), 1e-14);    // measured 1e-16
+  EXPECT_LT(std::abs(zd_land - td.zdot), 1e-14);  // measured 3.7e-15
+  EXPECT_LT(std::abs(lo.z - lo_m.z) + std::abs(td.z - td_m.z), 1e-8);        // continuous z
+  EXPECT_LT(std::abs(lo.zdot - lo_m.zdot) + std::abs(td.zdot - td_m.zdot), 1e-7);  // and zdot
+  // one-sided differences at the ends of the stance, where z'' = 0: measured 1.1e-9
+  EXPECT_NEAR(mean_acc, weight_acc, 1e-8);
+  EXPECT_NEAR(zmin, h - 0.5 * a, 1e-9);  // sampled every 10 µs: the minimum to a (pi 1e-5 / T_st)^2 / 8 ~ 1e-10 m
+  EXPECT_NEAR(zmax, h + 0.5 * a, 1e-12);  // at touchdown and lift-off, sampled exactly
+  // no flight phases, bad input: the constant height of P1
+  for (const GaitTiming& w : {GaitTiming{0.8, 0.5}, GaitTiming{0.6, 0.3}}) {
+    const HeightReference c = flightHeightReference(w, 0.123, h, g);
+    EXPECT_EQ(c.z, h);
+    EXPECT_EQ(c.zdot, 0.0);
+  }
+  const HeightReference bad = flightHeightReference(run, std::numeric_limits<Scalar>::quiet_NaN(), h, g);
+  EXPECT_EQ(bad.z, h);
+  EXPECT_EQ(bad.zdot, 0.0);
 }
 }  // namespace test_planner

@@ -9,6 +9,10 @@
 /// The reference trajectory of the MPC (P1) starts at the measured CoM and follows the commanded
 /// velocity (ramped at `max_accel`) and yaw rate at the commanded height with zero roll and pitch:
 ///   yaw_k = yaw_0 + w t_k,  c_k = c_0 + Σ Rz(yaw) v dt,  ω_k = w e_z,  ċ_k = Rz(yaw_k) v.   (P1)
+/// In a gait with flight phases (T_st < T/2) the reference height and vertical velocity follow the
+/// gait's timeline instead of a constant height (P2, flightHeightReference): ballistic in flight,
+/// a half-cosine reversal of the vertical velocity in stance, so that the reference's mean vertical
+/// force over a stride is the weight and the MPC does not fight the flight it is told to make.
 ///
 /// MPC off the control thread (PlannerSettings::external_mpc): update() then never solves. When a
 /// solve is due it posts the MPC problem (takeMpcRequest: the input and the tick it was measured
@@ -25,7 +29,40 @@
 #include "spwbc/locomotion/swing.hpp"
 #include "spwbc/locomotion/wbc_interface.hpp"
 
+#include <numbers>
+
 namespace spwbc::locomotion {
+
+/// Reference height z and vertical velocity ż of the CoM at cycle time t of a gait with flight
+/// phases (P2). With T_f = T/2 − T_st the flight, v_0 = g T_f / 2 the lift-off speed of a
+/// ballistic flight of T_f and a = v_0 T_st / π, the stance that starts at local time
+/// τ = t mod T/2 = 0 (L1: a touchdown every T/2) and the flight after it follow
+///   stance (τ < T_st):  z = h + a/2 − a sin(π τ / T_st),   ż = −v_0 cos(π τ / T_st)
+///   flight:             z = h + a/2 + v_0 s − g s² / 2,      ż = v_0 − g s,   s = τ − T_st      (P2)
+/// z and ż are continuous at touchdown and lift-off, the stance swings ±a/2 about h, and the
+/// vertical impulse of a stance, m (2 v_0 + g T_st) = m g T/2, carries the weight over the stride.
+/// Without flight (T_st ≥ T/2) or for bad input: z = h, ż = 0.
+struct HeightReference {
+  Scalar z = 0.0, zdot = 0.0;
+};
+inline HeightReference flightHeightReference(const GaitTiming& g, Scalar t, Scalar h, Scalar gravity) {
+  HeightReference r{h, 0.0};
+  const Scalar half = 0.5 * g.period, tst = g.stance, tf = g.flight();
+  if (!(tf > 0.0) || !(tst > 0.0) || !(gravity > 0.0) || !std::isfinite(t) || !std::isfinite(half)) return r;
+  const Scalar pi = std::numbers::pi_v<Scalar>;
+  const Scalar v0 = 0.5 * gravity * tf, a = v0 * tst / pi;
+  Scalar tau = std::fmod(t, half);
+  if (tau < 0.0) tau += half;
+  if (tau < tst) {
+    r.z = h + 0.5 * a - a * std::sin(pi * tau / tst);
+    r.zdot = -v0 * std::cos(pi * tau / tst);
+  } else {
+    const Scalar sf = tau - tst;
+    r.z = h + 0.5 * a + v0 * sf - 0.5 * gravity * sf * sf;
+    r.zdot = v0 - gravity * sf;
+  }
+  return r;
+}
 
 /// What the user commands (Fig. 5: gait type δ and speed v_b^cmd).
 struct LocomotionCommand {
@@ -61,6 +98,9 @@ struct PlannerSettings {
   Scalar stand_speed_filter = 0.4;
   /// The MPC is solved outside update() (takeMpcRequest / publishMpcSolution, file comment).
   bool external_mpc = false;
+  /// P2: in a gait with flight phases the reference height follows the flights (false: the
+  /// constant commanded height of P1 in every gait).
+  bool flight_height_reference = true;
 };
 
 /// Status of one planner tick.
@@ -283,6 +323,12 @@ class LocomotionPlanner {
       xr(8) = fin.yaw_rate_cmd;
       xr.template segment<3>(9) = rotZ(yaw1) * fin.v_cmd;
       xr(11) = 0.0;
+      if (settings.flight_height_reference) {  // P2 (a no-op without flight phases)
+        const HeightReference hz = flightHeightReference(schedule.timing(), schedule.cycleTime() + t1,
+                                                         footstep.ground_height + height_, -mpc.model.gravity.z());
+        xr(5) = hz.z;
+        xr(11) = hz.zdot;
+      }
     }
   }
 

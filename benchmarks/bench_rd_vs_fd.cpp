@@ -38,8 +38,6 @@
 #include <random>
 #include <memory>
 #include <string>
-#include <tuple>
-#include <type_traits>
 #include <vector>
 
 #include "spwbc/robots/biped_stance.hpp"
@@ -229,39 +227,9 @@ std::string g_replay;  // --replay=FILE
 bool g_replay_loaded = false;
 std::string g_replay_error;  // why the first robot's read failed (the file, or whose it is not)
 
-/// The contact-wrench task's weight of controller c per recorded tick (RecordedTick::wrench_weight,
-/// < 0: the task's default), so that a replay solves the problems the run solved; the default is
-/// back when the guard goes.
-template <class C>
-class RecordedWrenchWeight {
- public:
-  explicit RecordedWrenchWeight(C& c) : c_(c) {
-    std::apply([&](auto&... t) { (read(t), ...); }, c_.tasks());
-  }
-  ~RecordedWrenchWeight() { set(-1.0); }
-  void set(double w) {
-    const double x = w >= 0 ? w : default_;
-    if (x == current_) return;
-    current_ = x;
-    std::apply([&](auto&... t) { (write(t, x), ...); }, c_.tasks());
-  }
-
- private:
-  template <class T>
-  void read(const T& t) {
-    if constexpr (std::is_same_v<T, wbc::ContactWrenchTracking>) default_ = current_ = t.weight;
-  }
-  template <class T>
-  static void write(T& t, double w) {
-    if constexpr (std::is_same_v<T, wbc::ContactWrenchTracking>) t.weight = w;
-  }
-  C& c_;
-  double default_ = -1.0, current_ = -1.0;
-};
-
 template <class C, class D>
 void replayCase(benchmark::State& st, C& c, const std::vector<examples::RecordedTick<D>>& rec) {
-  RecordedWrenchWeight<C> weight(c);
+  examples::RecordedWrenchWeight<C> weight(c);
   using Clock = std::chrono::steady_clock;
   std::vector<double> us, us_phase[4];
   us.reserve(rec.size());
@@ -297,7 +265,7 @@ std::string g_dump_hqp;  // --dump_hqp=PREFIX
 
 template <class C, class D>
 void replayQpCase(benchmark::State& st, C& c, const std::vector<examples::RecordedTick<D>>& rec, const std::string& dump) {
-  RecordedWrenchWeight<C> weight(c);
+  examples::RecordedWrenchWeight<C> weight(c);
   using Clock = std::chrono::steady_clock;
   constexpr int kPasses = 3;  // hot start (the default), active-set warm start, cold
   std::vector<double> us[kPasses][4];

@@ -53,8 +53,10 @@ int main(int argc, char** argv) {
   wbc::ModelErrorMetrics<NA> all, phase[4];
   long used = 0, not_ok = 0;
   const long end = count < 0 ? long(rec.size()) : std::min<long>(long(rec.size()), from + count);
+  examples::RecordedWrenchWeight<BipedFdWbc> weight(fd);  // each tick's problem as the run solved it
   for (long k = 0; k < end; ++k) {
     const auto& t = rec[std::size_t(k)];
+    weight.set(t.wrench_weight);
     WbcOutput out;
     const auto st = fd.tick(t.q, t.v, t.ref, out);
     if (k < from) continue;

@@ -14,9 +14,12 @@
 #include <cstdio>
 #include <cstring>
 #include <string>
+#include <tuple>
+#include <type_traits>
 #include <vector>
 
 #include "spwbc/wbc/references.hpp"
+#include "spwbc/wbc/tasks.hpp"
 
 namespace spwbc::examples {
 
@@ -118,7 +121,9 @@ bool readRecord(const std::string& path, const char* robot, std::vector<Recorded
   const bool header_ok = read_ok && (v1 || std::memcmp(h.magic, expect.magic, 8) == 0);
   if (!header_ok || std::strncmp(h.robot, robot, sizeof h.robot) != 0 || h.nq != D::Tree::NQ || h.nv != D::Tree::NV ||
       h.nf != D::Frames::N || h.nct != D::Contacts::N) {
-    error = path + ": not a recording of " + robot;
+    const bool other_version = read_ok && !header_ok && std::memcmp(h.magic, expect.magic, 7) == 0;
+    error = path + (other_version ? std::string(": a recording format this reader does not know")
+                                  : ": not a recording of " + std::string(robot));
     std::fclose(f);
     return false;
   }
@@ -137,5 +142,35 @@ bool readRecord(const std::string& path, const char* robot, std::vector<Recorded
   std::fclose(f);
   return true;
 }
+
+/// The contact-wrench task's weight of controller c per recorded tick (RecordedTick::wrench_weight,
+/// < 0: the task's default), so that a replay solves the problems the run solved; the default is
+/// back when the guard goes.
+template <class C>
+class RecordedWrenchWeight {
+ public:
+  explicit RecordedWrenchWeight(C& c) : c_(c) {
+    std::apply([&](auto&... t) { (read(t), ...); }, c_.tasks());
+  }
+  ~RecordedWrenchWeight() { set(-1.0); }
+  void set(double w) {
+    const double x = w >= 0 ? w : default_;
+    if (x == current_) return;
+    current_ = x;
+    std::apply([&](auto&... t) { (write(t, x), ...); }, c_.tasks());
+  }
+
+ private:
+  template <class T>
+  void read(const T& t) {
+    if constexpr (std::is_same_v<T, wbc::ContactWrenchTracking>) default_ = current_ = t.weight;
+  }
+  template <class T>
+  static void write(T& t, double w) {
+    if constexpr (std::is_same_v<T, wbc::ContactWrenchTracking>) t.weight = w;
+  }
+  C& c_;
+  double default_ = -1.0, current_ = -1.0;
+};
 
 }  // namespace spwbc::examples

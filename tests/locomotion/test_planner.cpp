@@ -237,28 +237,79 @@ TEST(Planner, FlightHeightReferenceIsBallisticAndCarriesTheWeight) {
   const Scalar rate1 = (at(t0 + tst).z - at(t0 + tst - 2 * d).z) / (2 * d);
   const Scalar mean_acc = (rate1 - rate0) / tst, weight_acc = g * run.period / (2 * tst) - g;
   std::printf("[ measured ] P2: |zdot - dz/dt| %.2e m/s, flight |zddot + g| %.2e m/s^2, landing %.2e m / %.2e m/s, "
-              "stance mean acceleration %.7f vs %.7f m/s^2 (%.1e), stance z in [%.5f, %.5f] (h -+ a/2: %.5f, %.5f)\n",
+              "stance mean acceleration %.7f vs %.7f m/s^2 (%.1e), stance extremes off h -+ a/2 by %.1e / %.1e m, "
+              "jumps at lift-off and touchdown %.1e m, %.1e m/s\n",
               worst_rate, worst_acc, std::abs(z_land - td.z), std::abs(zd_land - td.zdot), mean_acc, weight_acc,
-              std::abs(mean_acc - weight_acc), zmin, zmax, h - 0.5 * a, h + 0.5 * a);
+              std::abs(mean_acc - weight_acc), std::abs(zmin - (h - 0.5 * a)), std::abs(zmax - (h + 0.5 * a)),
+              std::abs(lo.z - lo_m.z) + std::abs(td.z - td_m.z), std::abs(lo.zdot - lo_m.zdot) + std::abs(td.zdot - td_m.zdot));
   // central differences: truncation d^2 |z'''| / 6 ~ 1e-12 and rounding 1e-16 / d ~ 1e-10
   EXPECT_LT(worst_rate, 1e-9);  // measured 1.5e-10
   EXPECT_LT(worst_acc, 1e-8);   // rounding of differenced velocities, 1e-16 |zdot| / d: measured 1.4e-9
-  EXPECT_LT(std::abs(z_land - td.z), 1e-14);    // measured 1e-16
+  EXPECT_LT(std::abs(z_land - td.z), 1e-15);    // measured 1e-16
   EXPECT_LT(std::abs(zd_land - td.zdot), 1e-14);  // measured 3.7e-15
-  EXPECT_LT(std::abs(lo.z - lo_m.z) + std::abs(td.z - td_m.z), 1e-8);        // continuous z
-  EXPECT_LT(std::abs(lo.zdot - lo_m.zdot) + std::abs(td.zdot - td_m.zdot), 1e-7);  // and zdot
+  // continuous z and zdot: the jumps over 1e-9 s are the slopes times 1e-9 (measured 7.9e-10, 9.8e-9)
+  EXPECT_LT(std::abs(lo.z - lo_m.z) + std::abs(td.z - td_m.z), 1e-8);
+  EXPECT_LT(std::abs(lo.zdot - lo_m.zdot) + std::abs(td.zdot - td_m.zdot), 1e-7);
   // one-sided differences at the ends of the stance, where z'' = 0: measured 1.1e-9
   EXPECT_NEAR(mean_acc, weight_acc, 1e-8);
-  EXPECT_NEAR(zmin, h - 0.5 * a, 1e-9);  // sampled every 10 µs: the minimum to a (pi 1e-5 / T_st)^2 / 8 ~ 1e-10 m
-  EXPECT_NEAR(zmax, h + 0.5 * a, 1e-12);  // at touchdown and lift-off, sampled exactly
-  // no flight phases, bad input: the constant height of P1
+  // the samples include mid-stance (the minimum), touchdown and lift-off (the maximum): measured 1.1e-16
+  EXPECT_NEAR(zmin, h - 0.5 * a, 1e-15);
+  EXPECT_NEAR(zmax, h + 0.5 * a, 1e-15);
+  // no flight phases, the start double support before the timeline (t < 0), bad input: P1's height
   for (const GaitTiming& w : {GaitTiming{0.8, 0.5}, GaitTiming{0.6, 0.3}}) {
     const HeightReference c = flightHeightReference(w, 0.123, h, g);
     EXPECT_EQ(c.z, h);
     EXPECT_EQ(c.zdot, 0.0);
   }
-  const HeightReference bad = flightHeightReference(run, std::numeric_limits<Scalar>::quiet_NaN(), h, g);
-  EXPECT_EQ(bad.z, h);
-  EXPECT_EQ(bad.zdot, 0.0);
+  for (const Scalar t : {-0.05, -0.299, std::numeric_limits<Scalar>::quiet_NaN()}) {
+    const HeightReference c = flightHeightReference(run, t, h, g);
+    EXPECT_EQ(c.z, h);
+    EXPECT_EQ(c.zdot, 0.0);
+  }
+}
+
+// P2 in the planner's MPC problem (buildMpcInput): on every solve in the run the reference height and
+// vertical velocity of each step are P2 at the step's time on the schedule's clock (x_ref[k] is the
+// reference of x_{k+1}: cycle time + (k + 1) dt); in the walk, and in the run with
+// PlannerSettings::flight_height_reference off, P1's constant height and zero vertical velocity.
+TEST(Planner, MpcReferenceHeightFollowsTheFlightsOnlyInTheRun) {
+  Loop& l = loop();
+  l.start();
+  LocomotionCommand cmd;
+  cmd.height = 0.85;
+  cmd.velocity = Vector3(1.6, 0, 0);
+  const Scalar dt = l.planner.mpc.settings.dt, g = -l.planner.mpc.model.gravity.z();
+  int run_solves = 0, const_solves = 0, off_solves = 0;
+  Scalar worst = 0, worst_const = 0, zdot_max = 0;
+  for (int i = 0; i < 7000; ++i) {
+    const bool off = i >= 6000;  // the last second in the run with the setting off
+    l.planner.settings.flight_height_reference = !off;
+    l.tick(cmd);
+    if (!l.last.solved_this_tick) continue;
+    const auto& in = l.planner.mpcInput();
+    const bool run = l.planner.schedule.gait() == GaitType::Run;
+    for (int k = 0; k < kN; ++k) {
+      const MpcState& xr = in.x_ref[std::size_t(k)];
+      if (run && !off) {
+        const HeightReference e =
+            flightHeightReference(l.planner.schedule.timing(), l.planner.schedule.cycleTime() + dt * (k + 1), 0.85, g);
+        worst = std::max(worst, std::abs(xr(5) - e.z) + std::abs(xr(11) - e.zdot));
+        zdot_max = std::max(zdot_max, std::abs(xr(11)));
+      } else {
+        worst_const = std::max(worst_const, std::abs(xr(5) - 0.85) + std::abs(xr(11)));
+      }
+    }
+    (run && !off ? run_solves : (run ? off_solves : const_solves)) += 1;
+  }
+  l.planner.settings.flight_height_reference = true;
+  std::printf("[ measured ] %d run solves: |x_ref - P2| %.1e; %d walk / %d run-without-P2 solves: |x_ref - P1| %.1e; "
+              "max |zdot_ref| %.3f m/s\n",
+              run_solves, worst, const_solves, off_solves, worst_const, zdot_max);
+  EXPECT_GT(run_solves, 200);
+  EXPECT_GT(const_solves, 50);
+  EXPECT_GT(off_solves, 50);
+  EXPECT_EQ(worst, 0.0);        // the same function at the same times: bit for bit
+  EXPECT_EQ(worst_const, 0.0);  // P1 writes h and 0 exactly
+  EXPECT_NEAR(zdot_max, 0.5 * g * 0.08, 1e-6);  // the run's lift-off speed v0 = g T_f / 2 is reached
 }
 }  // namespace test_planner

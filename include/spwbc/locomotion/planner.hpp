@@ -41,18 +41,20 @@ namespace spwbc::locomotion {
 ///   flight:             z = h + a/2 + v_0 s − g s² / 2,      ż = v_0 − g s,   s = τ − T_st      (P2)
 /// z and ż are continuous at touchdown and lift-off, the stance swings ±a/2 about h, and the
 /// vertical impulse of a stance, m (2 v_0 + g T_st) = m g T/2, carries the weight over the stride.
-/// Without flight (T_st ≥ T/2) or for bad input: z = h, ż = 0.
+/// Without flight (T_st ≥ T/2), before the timeline starts (t < 0: the start double support of
+/// a gait begun from Stand) or for bad input: z = h, ż = 0.
 struct HeightReference {
   Scalar z = 0.0, zdot = 0.0;
 };
 inline HeightReference flightHeightReference(const GaitTiming& g, Scalar t, Scalar h, Scalar gravity) {
   HeightReference r{h, 0.0};
   const Scalar half = 0.5 * g.period, tst = g.stance, tf = g.flight();
-  if (!(tf > 0.0) || !(tst > 0.0) || !(gravity > 0.0) || !std::isfinite(t) || !std::isfinite(half)) return r;
+  if (!(tf > 0.0) || !(tst > 0.0) || !(gravity > 0.0) || !(t >= 0.0) || !std::isfinite(t) || !std::isfinite(half)) {
+    return r;
+  }
   const Scalar pi = std::numbers::pi_v<Scalar>;
   const Scalar v0 = 0.5 * gravity * tf, a = v0 * tst / pi;
-  Scalar tau = std::fmod(t, half);
-  if (tau < 0.0) tau += half;
+  const Scalar tau = std::fmod(t, half);
   if (tau < tst) {
     r.z = h + 0.5 * a - a * std::sin(pi * tau / tst);
     r.zdot = -v0 * std::cos(pi * tau / tst);

@@ -443,8 +443,9 @@ int run(const Options& opt) {
   // The contact-wrench weight of each tick: in a gait with flight phases --run-wrench-weight (0.3;
   // docs/locomotion.md, "The run's speed": at the task's 1e-2 the swing task took the running
   // stance's propulsion, the WBC's net forward force over a stance ~0 where the MPC planned
-  // +100-240 N, and the run reached 1.3 of 1.6 m/s), else --wrench-weight or the task's default.
-  const Scalar base_wrench_weight = opt.wrench_weight >= 0 ? opt.wrench_weight : wbc::ContactWrenchTracking{}.weight;
+  // +140-230 N, and the run reached 1.3 of 1.6 m/s), else --wrench-weight or the task's default.
+  const Scalar base_wrench_weight =
+      opt.wrench_weight >= 0 ? opt.wrench_weight : wbc::ContactWrenchTracking{}.weight;
   Scalar wrench_weight = base_wrench_weight;
 
   // Locomotion (--walk): the planner (gait schedule, footholds, centroidal MPC at 100 Hz, swing

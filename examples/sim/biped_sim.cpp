@@ -93,7 +93,7 @@ struct Options {
   Scalar swing_gains[4] = {400, 40, 200, 30};  // kp_lin, kd_lin, kp_ang, kd_ang of the swing-foot task
   Scalar walk_height_offset = -0.03;  // [m] CoM height command relative to the start pose (docs/locomotion.md)
   Scalar wrench_weight = -1;      // weight of the contact-wrench task (< 0: the task's default)
-  Scalar run_wrench_weight = 0.3;  // --walk: that weight while the gait has flight phases (< 0: as in the other gaits)
+  Scalar run_wrench_weight = 0.2;  // --walk: that weight while the gait has flight phases (< 0: as in the other gaits)
   Scalar loop_force_weight = -1;  // weight of the loop-force minimisation (< 0: the task's default)
   Scalar lift_height = 0.042;     // [m] swing apex (h of S2; the library's default is 0.08; docs/locomotion.md)
   Scalar walk_timing[2] = {-1, -1};  // walk gait period, stance [s] (< 0: GaitSettings' default)
@@ -440,7 +440,7 @@ int run(const Options& opt) {
   const wbc::PdGains swing_gains = pdGains(opt.swing_gains);
   ctrl->setSwingGains(swing_gains);
   ctrl->setLevel2Weights(opt.wrench_weight, opt.loop_force_weight);
-  // The contact-wrench weight of each tick: in a gait with flight phases --run-wrench-weight (0.3;
+  // The contact-wrench weight of each tick: in a gait with flight phases --run-wrench-weight (0.2;
   // docs/locomotion.md, "The run's speed": at the task's 1e-2 the swing task took the running
   // stance's propulsion, the WBC's net forward force over a stance ~0 where the MPC planned
   // +140-230 N, and the run reached 1.3 of 1.6 m/s), else --wrench-weight or the task's default.

@@ -893,7 +893,7 @@ int run(const Options& opt) {
         row.force[sd][i] = float(out.wrench[sd][3 + i]);
         row.force_ref[sd][i] = float(ref.wrench[std::size_t(sd)][3 + i]);
       }
-    {
+    if (!opt.out_dir.empty()) {  // a CSV column only: not computed for runs without logs
       jacobianCenterOfMass(model, data, q);
       const Vector3 vc = data.Jcom * v;
       for (int i = 0; i < 3; ++i) row.com_vel[i] = float(vc[i]);

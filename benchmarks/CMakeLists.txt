@@ -35,5 +35,5 @@ if(TARGET mujoco::mujoco)
   target_compile_definitions(bench_dynamics PRIVATE SPWBC_BENCH_MUJOCO SPWBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_include_directories(bench_dynamics PRIVATE ${PROJECT_SOURCE_DIR}/examples)
 endif()
-# bench_dynamics also times the biped with axis-typed joints (tests/common/biped_axis_tree.hpp).
+# bench_dynamics also times the biped with run-time-axis joints (tests/common/biped_runtime_axis_tree.hpp).
 target_include_directories(bench_dynamics PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)

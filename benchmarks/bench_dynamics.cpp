@@ -13,7 +13,7 @@
 
 #include "spwbc/algorithms.hpp"
 #include "spwbc/robots/biped.hpp"
-#include "biped_axis_tree.hpp"  // tests/common: the biped with JointRevoluteX/Y/Z
+#include "biped_runtime_axis_tree.hpp"  // tests/common: the biped with run-time-axis JointRevolute
 
 #ifdef SPWBC_BENCH_MUJOCO
 #include <mujoco/mujoco.h>
@@ -68,8 +68,8 @@ struct Mujoco {
 struct States {
   robots::BipedModel model = robots::makeBipedModel();
   robots::BipedData data;
-  Model<test::BipedAxisTree> axis_model = test::makeBipedAxisModel();
-  Data<test::BipedAxisTree> axis_data;
+  Model<test::BipedRuntimeAxisTree> rt_model = test::makeBipedRuntimeAxisModel();
+  Data<test::BipedRuntimeAxisTree> rt_data;
   std::array<Vec<NQ>, kStates> q;
   std::array<Vec<NV>, kStates> v, a;
 #ifdef SPWBC_BENCH_MUJOCO
@@ -212,26 +212,26 @@ static void all_terms(benchmark::State& st) {
   loop(st, [](States& s, std::size_t k) { computeAllTerms(s.model, s.data, s.q[k], s.v[k]); });
 }
 
-// The same cases on the biped with axis-typed revolute joints (JointRevoluteX/Y/Z).
-static void axis_jacobians_all_joints(benchmark::State& st) {
-  loop(st, [](States& s, std::size_t k) { computeJointJacobians(s.axis_model, s.axis_data, s.q[k]); });
+// The same cases on the biped with run-time-axis revolute joints (JointRevolute: what the axis types save).
+static void runtime_axis_jacobians_all_joints(benchmark::State& st) {
+  loop(st, [](States& s, std::size_t k) { computeJointJacobians(s.rt_model, s.rt_data, s.q[k]); });
 }
-static void axis_rnea(benchmark::State& st) {
-  loop(st, [](States& s, std::size_t k) { spwbc::rnea(s.axis_model, s.axis_data, s.q[k], s.v[k], s.a[k]); });
+static void runtime_axis_rnea(benchmark::State& st) {
+  loop(st, [](States& s, std::size_t k) { spwbc::rnea(s.rt_model, s.rt_data, s.q[k], s.v[k], s.a[k]); });
 }
-static void axis_nle(benchmark::State& st) {
-  loop(st, [](States& s, std::size_t k) { nonLinearEffects(s.axis_model, s.axis_data, s.q[k], s.v[k]); });
+static void runtime_axis_nle(benchmark::State& st) {
+  loop(st, [](States& s, std::size_t k) { nonLinearEffects(s.rt_model, s.rt_data, s.q[k], s.v[k]); });
 }
-static void axis_crba(benchmark::State& st) {
-  loop(st, [](States& s, std::size_t k) { spwbc::crba(s.axis_model, s.axis_data, s.q[k]); });
+static void runtime_axis_crba(benchmark::State& st) {
+  loop(st, [](States& s, std::size_t k) { spwbc::crba(s.rt_model, s.rt_data, s.q[k]); });
 }
-static void axis_all_terms(benchmark::State& st) {
-  loop(st, [](States& s, std::size_t k) { computeAllTerms(s.axis_model, s.axis_data, s.q[k], s.v[k]); });
+static void runtime_axis_all_terms(benchmark::State& st) {
+  loop(st, [](States& s, std::size_t k) { computeAllTerms(s.rt_model, s.rt_data, s.q[k], s.v[k]); });
 }
-static void axis_tick_fill_all_terms(benchmark::State& st) {
+static void runtime_axis_tick_fill_all_terms(benchmark::State& st) {
   loop(st, [](States& s, std::size_t k) {
-    computeAllTerms(s.axis_model, s.axis_data, s.q[k], s.v[k]);
-    readTickTerms(s.axis_model, s.axis_data);
+    computeAllTerms(s.rt_model, s.rt_data, s.q[k], s.v[k]);
+    readTickTerms(s.rt_model, s.rt_data);
   });
 }
 
@@ -249,12 +249,12 @@ SPWBC_BENCHMARK(com_jacobian);
 SPWBC_BENCHMARK(tick_fill_separate);
 SPWBC_BENCHMARK(all_terms);
 SPWBC_BENCHMARK(tick_fill_all_terms);
-SPWBC_BENCHMARK(axis_jacobians_all_joints);
-SPWBC_BENCHMARK(axis_rnea);
-SPWBC_BENCHMARK(axis_nle);
-SPWBC_BENCHMARK(axis_crba);
-SPWBC_BENCHMARK(axis_all_terms);
-SPWBC_BENCHMARK(axis_tick_fill_all_terms);
+SPWBC_BENCHMARK(runtime_axis_jacobians_all_joints);
+SPWBC_BENCHMARK(runtime_axis_rnea);
+SPWBC_BENCHMARK(runtime_axis_nle);
+SPWBC_BENCHMARK(runtime_axis_crba);
+SPWBC_BENCHMARK(runtime_axis_all_terms);
+SPWBC_BENCHMARK(runtime_axis_tick_fill_all_terms);
 
 namespace {
 /// A spwbc case and the MuJoCo case that does the same work, with the MuJoCo stages it contains.
@@ -273,11 +273,11 @@ constexpr Pair kPairs[] = {
     {"tick_fill_separate", "mj_tick_fill",
      "mj_kinematics + mj_comPos + mj_crb + mj_comVel + mj_rne(0) + 11 mj_jac + mj_rnePostConstraint"},
     {"tick_fill_all_terms", "mj_tick_fill", "as above"},
-    {"axis_jacobians_all_joints", "mj_joint_subspaces", "as jacobians_all_joints"},
-    {"axis_rnea", "mj_rnea", "as rnea"},
-    {"axis_nle", "mj_nle", "as nle"},
-    {"axis_crba", "mj_H", "as crba"},
-    {"axis_tick_fill_all_terms", "mj_tick_fill", "as tick_fill_separate"},
+    {"runtime_axis_jacobians_all_joints", "mj_joint_subspaces", "as jacobians_all_joints"},
+    {"runtime_axis_rnea", "mj_rnea", "as rnea"},
+    {"runtime_axis_nle", "mj_nle", "as nle"},
+    {"runtime_axis_crba", "mj_H", "as crba"},
+    {"runtime_axis_tick_fill_all_terms", "mj_tick_fill", "as tick_fill_separate"},
 };
 }  // namespace
 

@@ -451,7 +451,10 @@ SPWBC_ANKLE_NS(ankle_tilted)
 #undef SPWBC_ANKLE_NS
 
 TEST(Codegen, ClosedFormAnkleGeometryAgreesWithTheGenericSpik) {
-  static_assert(std::is_same_v<ankle::Ankle0, Ankle2RSS1U<0, 1>> && std::is_same_v<ankle_tilted::Ankle0, Ankle2RSS1U<0, 1>>);
+  // ankle.xml's U-joint axes are y and x (axis-typed joints), its motor axes are not coordinate
+  // axes of their frames; the tilted ankle's axes are none (run-time-axis joints throughout).
+  static_assert(std::is_same_v<ankle::Ankle0, Ankle2RSS1U<0, 1, JointRevoluteY, JointRevoluteX, JointRevolute>> &&
+                std::is_same_v<ankle_tilted::Ankle0, Ankle2RSS1U<0, 1>>);
   static_assert(ankle::Bodies::ankle_pitch == 1 && ankle::Bodies::motor_a == 3 && ankle::Bodies::motor_b == 5);
   expectClosedFormEqualsGenericSpik<ankle_ankle>("ankle.xml");
   expectClosedFormEqualsGenericSpik<ankle_tilted_ankle>("ankle_tilted.xml");

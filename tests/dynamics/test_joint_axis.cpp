@@ -1,11 +1,12 @@
 // Axis-typed revolute joints (JointRevoluteX/Y/Z) and the joint-specialised kernels: the joint
 // functions against Rodrigues' formula (exp3) and the run-time-axis JointRevolute, the kernels
-// against the general SE3 actions, and every algorithm on the axis-typed biped against the same
-// algorithm on robots::BipedTree (which tests/mujoco checks against MuJoCo), with the placements as
-// built (no rotation: the structured path) and with rotated placements (the general path).
+// against the general SE3 actions, and every algorithm on robots::BipedTree (axis-typed; tests/mujoco
+// checks it against MuJoCo) against the same algorithm on the biped with run-time-axis joints
+// (the general kernels), with the placements as built (no rotation: the structured path) and with
+// rotated placements (the general path).
 #include <gtest/gtest.h>
 
-#include "biped_axis_tree.hpp"
+#include "biped_runtime_axis_tree.hpp"
 #include "random_state.hpp"
 #include "spwbc/algorithms.hpp"
 
@@ -58,28 +59,28 @@ TEST(JointAxis, MatchesRodriguesAndTheRunTimeAxisJoint) {
 }
 
 TEST(JointAxis, ModelAxesFollowTheJointTypes) {
-  Model<BipedAxisTree> m;  // the constructor sets the typed joints' axes
+  robots::BipedModel m;  // the constructor sets the typed joints' axes
   EXPECT_TRUE(m.axesMatchJointTypes());
   EXPECT_EQ(m.axis[1], Vector3::UnitZ());
   EXPECT_EQ(m.axis[2], Vector3::UnitX());
   EXPECT_EQ(m.axis[3], Vector3::UnitY());
-  EXPECT_TRUE(makeBipedAxisModel().axesMatchJointTypes());  // the biped's axes fit the types
+  EXPECT_TRUE(robots::makeBipedModel().axesMatchJointTypes());  // the biped's axes fit the types
   m.axis[2] = Vector3::UnitY();
   EXPECT_FALSE(m.axesMatchJointTypes());
 }
 
 TEST(JointAxis, AxisTypedBipedEqualsTheRunTimeAxisBiped) {
   for (const bool rotated : {false, true}) {
-    auto gm = robots::makeBipedModel();
-    auto am = makeBipedAxisModel();
+    auto gm = makeBipedRuntimeAxisModel();
+    auto am = robots::makeBipedModel();
     if (rotated)  // rotate some joint placements (and the parent-side frames with them): general path
       for (int b : {2, 5, 9, 13, 16}) {
         const Matrix3 R = exp3(Vector3(0.3, -0.2, 0.1 * b));
         gm.jointPlacement[std::size_t(b)].R = R;
         am.jointPlacement[std::size_t(b)].R = R;
       }
-    static robots::BipedData gd;
-    static Data<BipedAxisTree> ad;
+    static Data<BipedRuntimeAxisTree> gd;
+    static robots::BipedData ad;
     std::mt19937 rng(kSeed + 22);
     const std::string tag = rotated ? " (rotated placements)" : " (placements as built)";
     WorstError e_dyn("axis-typed vs run-time axis: rnea, nle, g, H" + tag),

@@ -25,6 +25,30 @@ static_assert(MixedTree::passive_v[0] == 7 && MixedTree::passive_v[2] == 9);
 static_assert(MixedTree::base_serial_v.size() == 7 && MixedTree::base_serial_v[6] == 6);
 static_assert(MixedTree::supports(1, 3) && !MixedTree::supports(4, 3) && MixedTree::supports(0, 4));
 static_assert(MixedTree::support[3][9] && MixedTree::support[3][6] && !MixedTree::support[3][10]);
+// parent_v by hand: inside a joint the previous DoF; across bodies the last DoF of the nearest
+// ancestor with DoFs (the fixed body 2 is skipped); -1 at the root.
+static_assert(MixedTree::parent_v == std::array<int, 11>{-1, 0, 1, 2, 3, 4, 5, 6, 7, 8, 5});
+
+// Walking k, parent_v[k], ... visits exactly the DoFs j <= k that move DoF k's body (the CRBA's
+// ancestor walk), checked against the support table.
+template <class T>
+constexpr bool parentWalksMatchSupport() {
+  for (int k = 0; k < T::NV; ++k) {
+    std::array<bool, std::size_t(T::NV)> seen{};
+    int count = 0;
+    for (int j = k; j >= 0; j = T::parent_v[std::size_t(j)]) {
+      if (j > k || seen[std::size_t(j)]) return false;
+      seen[std::size_t(j)] = true;
+      ++count;
+    }
+    const int b = T::bodyOfV(k);
+    for (int j = 0; j < T::NV; ++j)
+      if (seen[std::size_t(j)] != (j <= k && T::support[std::size_t(b)][std::size_t(j)])) return false;
+    if (count == 0) return false;
+  }
+  return true;
+}
+static_assert(parentWalksMatchSupport<MixedTree>() && parentWalksMatchSupport<BipedTree>());
 
 // The biped: 6 + 2 x (6 serial + 2 motors + 2 x 3 ball) = 34, 12 actuated DoFs.
 static_assert(BipedTree::base_serial_v.size() == 18, "RD-WBC accelerations: 6 base + 12 serial");

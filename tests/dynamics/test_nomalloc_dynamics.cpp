@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "alloc_counter.hpp"
-#include "biped_axis_tree.hpp"
+#include "biped_runtime_axis_tree.hpp"
 #include "random_state.hpp"
 #include "spwbc/algorithms.hpp"
 #include "spwbc/robots/biped.hpp"
@@ -14,8 +14,8 @@ using namespace spwbc::test;
 TEST(NoMalloc, EveryDynamicsAlgorithm) {
   static const auto model = robots::makeBipedModel();
   static robots::BipedData data;
-  static const auto axis_model = makeBipedAxisModel();  // the axis-typed joints' kernels
-  static Data<BipedAxisTree> axis_data;
+  static const auto rt_model = makeBipedRuntimeAxisModel();  // the run-time-axis joints' kernels
+  static Data<BipedRuntimeAxisTree> rt_data;
   std::mt19937 rng(kSeed);
   Vec<39> q, q1;
   randomConfiguration(model, rng, q);
@@ -50,8 +50,8 @@ TEST(NoMalloc, EveryDynamicsAlgorithm) {
       sink += computeGeneralizedGravity(model, data, q).sum();
       sink += crba(model, data, q).sum();
       computeAllTerms(model, data, q, v);
-      computeAllTerms(axis_model, axis_data, q, v);
-      sink += rnea(axis_model, axis_data, q, v, a).sum() + axis_data.M.sum();
+      computeAllTerms(rt_model, rt_data, q, v);
+      sink += rnea(rt_model, rt_data, q, v, a).sum() + rt_data.M.sum();
       sink += data.M.sum() + data.nle.sum();
       sink += centerOfMass(model, data, q).sum();
       sink += jacobianCenterOfMass(model, data, q).sum();

@@ -130,6 +130,17 @@ struct Body {
   int nq = 0, nv = 0, iq = 0, iv = 0;
 };
 
+// The spwbc joint type of a body: a hinge whose axis (in its joint frame) is exactly a coordinate
+// axis becomes the axis-typed JointRevoluteX/Y/Z (cheaper kernels), any other hinge JointRevolute.
+static std::string jointTypeName(const Body& b) {
+  if (b.type == mjJNT_FREE) return "JointFreeFlyer";
+  if (b.type == mjJNT_BALL) return "JointSpherical";
+  if (b.type != mjJNT_HINGE) return "JointFixed";
+  for (int k = 0; k < 3; ++k)
+    if (b.axis == Vec3::Unit(k)) return std::string("JointRevolute") + "XYZ"[k];
+  return "JointRevolute";
+}
+
 struct Loop {
   std::string name, kind;  // "Spherical" / "Weld"
   int eq = -1, pred = -1, succ = -1;
@@ -554,7 +565,9 @@ int main(int argc, char** argv) {
           B[std::size_t(rc)].type != mjJNT_BALL || !isHinge(ma) || !isHinge(mc) || B[std::size_t(ma)].parent != shank ||
           B[std::size_t(mc)].parent != shank || !B[std::size_t(ma)].actuated || !B[std::size_t(mc)].actuated)
         continue;
-      const bool layout = pitch + 1 == roll && ma == pitch + 2 && ra == pitch + 3 && mc == pitch + 4 && rc == pitch + 5;
+      // the template's layout, with one joint type for both motors (its CrankJoint)
+      const bool layout = pitch + 1 == roll && ma == pitch + 2 && ra == pitch + 3 && mc == pitch + 4 && rc == pitch + 5 &&
+                          jointTypeName(B[std::size_t(ma)]) == jointTypeName(B[std::size_t(mc)]);
       std::string t = "2RSS-1U ankle (loops/ankle_2rss1u.hpp): shank " + B[std::size_t(shank)].id + ", U-joint " +
                       B[std::size_t(pitch)].id + " -> " + B[std::size_t(roll)].id + ", cranks " + B[std::size_t(ma)].id +
                       " / " + B[std::size_t(mc)].id + ", rods " + B[std::size_t(ra)].id + " / " + B[std::size_t(rc)].id +
@@ -575,7 +588,9 @@ int main(int argc, char** argv) {
           << "/// (shank frame; assembled at q = 0), for spwbc::Ankle2RSS1UClosedForm(ankleGeometry" << k
           << "()): its motorAngles(pitch, roll) are\n/// the q of " << B[std::size_t(ma)].id << " / "
           << B[std::size_t(mc)].id << " that close the loops at those q of " << bp.id << " / " << br.id << ".\n";
-        g << "using Ankle" << k << " = spwbc::Ankle2RSS1U<" << shank << ", " << pitch << ">;\n";
+        g << "using Ankle" << k << " = spwbc::Ankle2RSS1U<" << shank << ", " << pitch << ", spwbc::"
+          << jointTypeName(bp) << ", spwbc::" << jointTypeName(br) << ", spwbc::" << jointTypeName(B[std::size_t(ma)])
+          << ">;\n";
         g << "static_assert(spwbc::linksPlacedAt<Tree, " << pitch << ", Ankle" << k << "::Links>());\n";
         g << "inline spwbc::Ankle2RSS1UGeometry ankleGeometry" << k << "() {\n  spwbc::Ankle2RSS1UGeometry g;\n";
         g << "  g.ujoint = " << vec3(bp.p) << ";\n";
@@ -607,7 +622,7 @@ int main(int argc, char** argv) {
       } else {
         t += layout ? " Body layout = Ankle2RSS1U<" + std::to_string(shank) + ", " + std::to_string(pitch) +
                           ">::Links, but the U-joint's frames are rotated or offset: generic closures only."
-                    : " Body order differs from Ankle2RSS1U<Shank, First>::Links: generic closures only.";
+                    : " Body order (or the motors' joint types) differs from Ankle2RSS1U<Shank, First>::Links: generic closures only.";
       }
       templates.push_back(t);
     }
@@ -662,7 +677,7 @@ int main(int argc, char** argv) {
   o << "// clang-format off\nusing Tree = spwbc::Tree<\n";
   for (int i = 0; i < NB; ++i) {
     const Body& b = B[std::size_t(i)];
-    const char* jt = b.type == mjJNT_FREE ? "JointFreeFlyer" : b.type == mjJNT_BALL ? "JointSpherical" : b.type == mjJNT_HINGE ? "JointRevolute" : "JointFixed";
+    const std::string jt = jointTypeName(b);
     const char* act = b.type == mjJNT_FREE || b.nv == 0 ? "Unactuated" : b.actuated ? "Actuated" : "Passive";
     o << "    spwbc::Link<spwbc::" << jt << ", " << b.parent << ", spwbc::Actuation::" << act << ", spwbc::Mechanism::"
       << (b.parallel ? "Parallel" : "Serial") << ">" << (i + 1 < NB ? "," : ">;") << "  // " << i << " " << b.name << "\n";

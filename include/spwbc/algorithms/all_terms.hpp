@@ -39,8 +39,8 @@ void computeAllTerms(const Model<Tree>& model, Data<Tree>& data, const Vec<Tree:
   staticForReverse<Tree::NB>([&](auto I) {
     constexpr int i = I;
     detail::rneaBackwardStep<Tree, i>(model, data, data.nle);
-    detail::crbaBackwardStep<Tree, i>(data);
   });
+  detail::crbaBackwardPass(data);
 }
 
 }  // namespace spwbc

@@ -5,7 +5,8 @@
 /// motion subspaces J_i = oX_i S_i and the inertias I^c_i expressed in the world frame, composite
 /// inertias are plain sums and every block is a product of small fixed-size matrices:
 ///   I^c_i = oI_i + Σ_children I^c_c;   F_i = I^c_i J_i;   H_ji = J_jᵀ F_i  for j ∈ ancestors(i) ∪ {i}.
-/// The bodies are unrolled at compile time; each body's ancestor DoFs are a compile-time list. Side results: data.oMi, data.liMi, data.J (the
+/// The forward pass (placements, Jacobians, oI_i) is unrolled over the bodies at compile time; the
+/// backward pass is one run-time loop over compile-time tables (crbaBackwardPass). Side results: data.oMi, data.liMi, data.J (the
 /// World-frame joint Jacobians, as computeJointJacobians) and data.Ycrb (world frame).
 /// Entries of DoFs on different branches are structural zeros: they are zero from Data's
 /// construction and never written.
@@ -14,58 +15,54 @@
 namespace spwbc {
 
 namespace detail {
-/// The velocity indices of the proper ancestors of body i (the DoFs k < idx_v[i] that move it).
-template <class Tree, int i>
-constexpr auto ancestorDofs() {
-  constexpr int n = [] {
-    int c = 0;
-    for (int k = 0; k < Tree::idx_v[i]; ++k) c += Tree::support[i][std::size_t(k)] ? 1 : 0;
-    return c;
-  }();
-  std::array<int, std::size_t(n)> r{};
-  std::size_t c = 0;
-  for (int k = 0; k < Tree::idx_v[i]; ++k)
-    if (Tree::support[i][std::size_t(k)]) r[c++] = k;
-  return r;
-}
-/// H_ki = J_kᵀ F_i (and H_ik) for every ancestor DoF k of body i: a loop over a compile-time index
-/// list rather than an unrolled walk, so the code grows with the number of bodies, not with the
-/// sum of their depths.
-template <class Tree, int i, int NVI>
-inline void crbaAncestors(Data<Tree>& data, const Mat<6, NVI>& F) {
-  static constexpr auto dofs = ancestorDofs<Tree, i>();
-  for (const int k : dofs) {
-    const Mat<1, NVI> row = data.J.col(k).transpose() * F;
-    data.M.template block<1, NVI>(k, Tree::idx_v[i]) = row;
-    data.M.template block<NVI, 1>(Tree::idx_v[i], k) = row.transpose();
-  }
-}
-}  // namespace detail
-
-namespace detail {
 /// Forward step of the CRBA for body i: oI_i, the inertia in the World frame (needs data.oMi[i]).
 template <class Tree, int i>
 SPWBC_INLINE void crbaWorldInertia(const Model<Tree>& model, Data<Tree>& data) {
-  data.Ycrb[i] = model.inertia[i].transformed(data.oMi[i]);
+  model.inertia[i].transformedTo(data.oMi[i], data.Ycrb[i]);
 }
-/// Backward step of the CRBA for body i: F_i = I^c_i J_i, the H blocks of i and its ancestors, and
-/// I^c_λ(i) += I^c_i (needs data.J and data.Ycrb[i] complete).
-template <class Tree, int i>
-inline void crbaBackwardStep(Data<Tree>& data) {
-  using J = typename Tree::template JointAt<i>;
-  constexpr int p = Tree::parents[i];
-  if constexpr (J::NV > 0) {
-    const auto Ji = data.J.template middleCols<J::NV>(Tree::idx_v[i]);
-    const Mat<6, J::NV> F = data.Ycrb[i].mulBlock(Ji);
-    if constexpr (J::NV == 1) {
-      data.M(Tree::idx_v[i], Tree::idx_v[i]) = Ji.col(0).dot(F.col(0));
-    } else {  // symmetrise the diagonal block so that H == Hᵀ exactly
-      const Mat<J::NV, J::NV> Hii = Ji.transpose() * F;
-      data.M.template block<J::NV, J::NV>(Tree::idx_v[i], Tree::idx_v[i]) = 0.5 * (Hii + Hii.transpose());
+/// Backward pass of the CRBA (needs data.J and data.Ycrb = oI complete), one run-time loop over the
+/// bodies from the leaves to the root and over each body's DoFs c (compile-time tables, no
+/// per-body code, so the pass is a few hundred bytes of code whatever the tree):
+///   F_c = I^c_i J_c;   H_kc = H_ck = J_kᵀ F_c  for k = c, parent_v[c], ... (every DoF moving i;
+///   a free-flyer root's six DoFs by one 6 × 6 product, freeFlyerRootBlock);
+///   I^c_λ(i) += I^c_i.
+/// H_kc and H_ck are one product, so H == Hᵀ exactly (also inside a multi-DoF joint's block).
+/// A free-flyer root whose six DoFs move every body (a floating-base robot): the walk stops at them
+/// and their six rows of column c are one fixed-size product J_rootᵀ F_c (no per-DoF indexing).
+template <class Tree>
+constexpr bool freeFlyerRootBlock() {
+  if (Tree::kinds[0] != JointKind::FreeFlyer) return false;
+  for (int b = 0; b < Tree::NB; ++b)
+    if (!Tree::supports(0, b)) return false;
+  return true;
+}
+template <class Tree>
+inline void crbaBackwardPass(Data<Tree>& data) {
+  constexpr bool root_block = freeFlyerRootBlock<Tree>();
+  constexpr int k_stop = root_block ? 6 : 0;  // the walk's last DoF
+  for (int i = Tree::NB - 1; i >= 0; --i) {
+    const std::size_t b = std::size_t(i);
+    const Inertia& Yc = data.Ycrb[b];
+    const int v0 = Tree::idx_v[b], v1 = v0 + Tree::nvs[b];
+    for (int c = v0; c < v1; ++c) {
+      const Force F = Yc * Motion(data.J.col(c));
+      int k = c;
+      for (; k >= k_stop; k = Tree::parent_v[std::size_t(k)]) {
+        const Scalar h = data.J.col(k).dot(F);
+        data.M(k, c) = h;
+        data.M(c, k) = h;
+      }
+      if constexpr (root_block) {  // k = 5, or c itself for the root's own columns
+        // H_kc = J_kᵀ F_c for the six root DoFs; inside the root's block (c < 6) the later column
+        // overwrites both triangles, so H stays exactly symmetric there too
+        const Vector6 h = data.J.template leftCols<6>().transpose() * F;
+        data.M.template block<6, 1>(0, c) = h;
+        data.M.template block<1, 6>(c, 0) = h.transpose();
+      }
     }
-    crbaAncestors<Tree, i, J::NV>(data, F);
+    const int p = Tree::parents[b];
+    if (p >= 0) data.Ycrb[std::size_t(p)] += Yc;
   }
-  if constexpr (p >= 0) data.Ycrb[p] += data.Ycrb[i];
 }
 }  // namespace detail
 
@@ -78,7 +75,7 @@ const Mat<Tree::NV, Tree::NV>& crba(const Model<Tree>& model, Data<Tree>& data, 
     detail::jointJacobianColumns<Tree, i>(model, data);
     detail::crbaWorldInertia<Tree, i>(model, data);
   });
-  staticForReverse<Tree::NB>([&](auto I) { detail::crbaBackwardStep<Tree, I>(data); });
+  detail::crbaBackwardPass(data);
   return data.M;
 }
 

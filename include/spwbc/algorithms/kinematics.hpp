@@ -27,6 +27,21 @@ inline void fkPlacement(const Model<Tree>& model, Data<Tree>& data, const Vec<Tr
     const Matrix3& Rp = P.R;
     if (isIdentityRotation(Rp)) {
       J::rotation(model.axis[i], q.template segment<J::NQ>(Tree::idx_q[i]), M.R);
+      if constexpr (WithWorld && p >= 0 && AxisAlignedJoint<J>) {
+        // oR_i = oR_λ R_J(q) by columns: column Axis is oR_λ's, the other two are rotated by (c, s)
+        // in their plane (12 products instead of 27).
+        constexpr int k = J::axis_index, a = (k + 1) % 3, b = (k + 2) % 3;
+        const Scalar c = M.R(a, a), sn = M.R(b, a);
+        const SE3& oMp = data.oMi[p];
+        SE3& oM = data.oMi[i];
+        oM.R.col(k) = oMp.R.col(k);
+        oM.R.col(a) = c * oMp.R.col(a) + sn * oMp.R.col(b);
+        oM.R.col(b) = c * oMp.R.col(b) - sn * oMp.R.col(a);
+        M.p = P.p;
+        oM.p.noalias() = oMp.R * P.p;
+        oM.p += oMp.p;
+        return;
+      }
     } else {
       Matrix3 RJ;
       J::rotation(model.axis[i], q.template segment<J::NQ>(Tree::idx_q[i]), RJ);

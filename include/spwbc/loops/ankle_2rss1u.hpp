@@ -6,7 +6,8 @@
 /// the foot at ball joints (S). In the spanning tree the two far ball joints are cut: two
 /// spherical closures, 6 loop rows.
 ///
-///   Ankle2RSS1U<Shank, First>     the six bodies (First .. First+5) hung below body Shank:
+///   Ankle2RSS1U<Shank, First[, PitchJoint, RollJoint, CrankJoint]>
+///                                 the six bodies (First .. First+5) hung below body Shank:
 ///     First+0 pitch   revolute y  passive  serial     (universal-joint cross)
 ///     First+1 roll    revolute x  passive  serial     (foot)
 ///     First+2 motor_a revolute    actuated parallel   (crank A)
@@ -85,19 +86,28 @@ inline Ankle2RSS1UInertias ankleBoxInertias(const Ankle2RSS1UGeometry& g, Scalar
   return in;
 }
 
-template <int Shank, int First>
+/// PitchJoint, RollJoint and CrankJoint are the revolute joint types of the U-joint's two axes and
+/// of the two motors: JointRevolute (axis from the geometry, at run time) or, when the geometry's
+/// axis is a coordinate axis of the joint frame, the matching JointRevoluteX/Y/Z, whose kernels are
+/// cheaper (model/joint_kernels.hpp). The types must agree with the geometry's axes
+/// (Model::axesMatchJointTypes() checks it after addToModel).
+template <int Shank, int First, class PitchJoint = JointRevolute, class RollJoint = JointRevolute,
+          class CrankJoint = JointRevolute>
 struct Ankle2RSS1U {
+  static_assert(PitchJoint::kind == JointKind::Revolute && RollJoint::kind == JointKind::Revolute &&
+                    CrankJoint::kind == JointKind::Revolute,
+                "Ankle2RSS1U: the U-joint axes and the motors are revolute joints");
   static constexpr int shank = Shank;
   static constexpr int pitch = First, roll = First + 1;
   static constexpr int motor[2] = {First + 2, First + 4};
   static constexpr int rod[2] = {First + 3, First + 5};
   static constexpr int NB = 6;
 
-  using Links = std::tuple<Link<JointRevolute, Shank, Actuation::Passive, Mechanism::Serial>,      // pitch
-                           Link<JointRevolute, First, Actuation::Passive, Mechanism::Serial>,      // roll
-                           Link<JointRevolute, Shank, Actuation::Actuated, Mechanism::Parallel>,   // motor_a
+  using Links = std::tuple<Link<PitchJoint, Shank, Actuation::Passive, Mechanism::Serial>,        // pitch
+                           Link<RollJoint, First, Actuation::Passive, Mechanism::Serial>,         // roll
+                           Link<CrankJoint, Shank, Actuation::Actuated, Mechanism::Parallel>,     // motor_a
                            Link<JointSpherical, First + 2, Actuation::Passive, Mechanism::Parallel>,  // rod_a
-                           Link<JointRevolute, Shank, Actuation::Actuated, Mechanism::Parallel>,   // motor_b
+                           Link<CrankJoint, Shank, Actuation::Actuated, Mechanism::Parallel>,     // motor_b
                            Link<JointSpherical, First + 4, Actuation::Passive, Mechanism::Parallel>>; // rod_b
   using Closures = std::tuple<SphericalClosure<First + 3, First + 1>, SphericalClosure<First + 5, First + 1>>;
 

@@ -26,7 +26,7 @@ struct Data {
   // --- dynamics (algorithms/rnea.hpp, crba.hpp)
   std::array<Motion, NB> a_gf{};      ///< body acceleration including -gravity (RNEA)
   std::array<Force, NB> f{};          ///< body-to-body force transmitted by joint i, body frame
-  std::array<Inertia, NB> Ycrb{};     ///< composite rigid-body inertias, body frame
+  std::array<Inertia, NB> Ycrb{};     ///< composite rigid-body inertias, World frame (crba)
   Vec<NV> tau = Vec<NV>::Zero();      ///< RNEA result H v̇ + C + g
   Vec<NV> nle = Vec<NV>::Zero();      ///< C(q,v) + g(q)
   Vec<NV> g = Vec<NV>::Zero();        ///< g(q)

@@ -155,6 +155,28 @@ struct Tree {
   /// support[i][k]: DoF k moves body i (the non-zero columns of body i's Jacobian).
   static constexpr std::array<std::array<bool, std::size_t(NV)>, std::size_t(NB)> support = makeSupportTable();
 
+ private:
+  static constexpr std::array<int, std::size_t(NV)> makeParentV() {
+    std::array<int, std::size_t(NV)> t{};
+    for (int k = 0; k < NV; ++k) {
+      const int b = bodyOfV(k);
+      if (k > idx_v[std::size_t(b)]) {
+        t[std::size_t(k)] = k - 1;
+        continue;
+      }
+      int a = parents[std::size_t(b)];
+      while (a >= 0 && nvs[std::size_t(a)] == 0) a = parents[std::size_t(a)];
+      t[std::size_t(k)] = a >= 0 ? idx_v[std::size_t(a)] + nvs[std::size_t(a)] - 1 : -1;
+    }
+    return t;
+  }
+
+ public:
+  /// parent_v[k]: the DoF before k on the root-to-k support path (the previous DoF of the same
+  /// joint, else the last DoF of the nearest ancestor with DoFs; -1 at the root), Pinocchio's
+  /// parents_fromRow. Walking k, parent_v[k], ... visits every DoF that moves DoF k's body.
+  static constexpr std::array<int, std::size_t(NV)> parent_v = makeParentV();
+
   static constexpr int NV_BASE = detail::countV(nvs, kinds, actuations, mechanisms, detail::DofClass::Base);
   static constexpr int NV_ACTUATED = detail::countV(nvs, kinds, actuations, mechanisms, detail::DofClass::Actuated);
   static constexpr int NV_PASSIVE = detail::countV(nvs, kinds, actuations, mechanisms, detail::DofClass::Passive);

@@ -31,16 +31,17 @@ namespace spwbc::robots {
 
 /// The 2RSS-1U ankles (loops/ankle_2rss1u.hpp): bodies 5..10 below the left knee (4), 15..20
 /// below the right knee (14).
-using BipedAnkleL = Ankle2RSS1U<4, 5>;
-using BipedAnkleR = Ankle2RSS1U<14, 15>;
+/// Their U-joint axes (pitch y, roll x) and motor axes (y) are coordinate axes: axis-typed joints.
+using BipedAnkleL = Ankle2RSS1U<4, 5, JointRevoluteY, JointRevoluteX, JointRevoluteY>;
+using BipedAnkleR = Ankle2RSS1U<14, 15, JointRevoluteY, JointRevoluteX, JointRevoluteY>;
 
 namespace detail {
 /// Hip yaw, roll, pitch and the knee (the parallelogram collapsed) below body Pelvis, from First.
 template <int Pelvis, int First>
-using BipedHipKnee = std::tuple<Link<JointRevolute, Pelvis, Actuation::Actuated>,      // hip_yaw
-                                Link<JointRevolute, First, Actuation::Actuated>,       // hip_roll
-                                Link<JointRevolute, First + 1, Actuation::Actuated>,   // hip_pitch
-                                Link<JointRevolute, First + 2, Actuation::Actuated>>;  // knee
+using BipedHipKnee = std::tuple<Link<JointRevoluteZ, Pelvis, Actuation::Actuated>,      // hip_yaw
+                                Link<JointRevoluteX, First, Actuation::Actuated>,       // hip_roll
+                                Link<JointRevoluteY, First + 1, Actuation::Actuated>,   // hip_pitch
+                                Link<JointRevoluteY, First + 2, Actuation::Actuated>>;  // knee
 }  // namespace detail
 
 using BipedTree =

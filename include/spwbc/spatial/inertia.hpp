@@ -76,14 +76,33 @@ struct Inertia {
 
   /// Expressed in frame a, given aMb (this inertia in frame b): aX*b I bXa (Featherstone eq. 2.66).
   /// With h_r = R h: m' = m, h' = h_r + m p, I' = R I Rᵀ - ([p]x[h_r]x + [h_r]x[p]x + m [p]x²).
+  /// Written with [a]x[b]x = b aᵀ - (a·b) 1 and u = h_r + m p / 2 as
+  ///   I' = R I Rᵀ - (u pᵀ + p uᵀ) + 2 (p·u) 1,
+  /// with R I Rᵀ from its six distinct entries (I and I' symmetric). Out of line on purpose: the
+  /// CRBA calls it once per body, and one copy keeps the algorithm's code small (docs/benchmarks.md).
+  /// Writes r (which must not alias *this).
+  SPWBC_NOINLINE void transformedTo(const SE3& aMb, Inertia& r) const {
+    const Matrix3& R = aMb.R;
+    const Vector3& p = aMb.p;
+    const Vector3 hr = R * h;
+    const Vector3 u = hr + (0.5 * m) * p;
+    const Scalar pu2 = 2.0 * p.dot(u);
+    Scalar T[3][3];  // T = R I (I symmetric)
+    for (int k = 0; k < 3; ++k)
+      for (int a = 0; a < 3; ++a) T[a][k] = R(a, 0) * I(k, 0) + R(a, 1) * I(k, 1) + R(a, 2) * I(k, 2);
+    for (int j = 0; j < 3; ++j)
+      for (int a = j; a < 3; ++a) {
+        const Scalar s = T[a][0] * R(j, 0) + T[a][1] * R(j, 1) + T[a][2] * R(j, 2) - (u[a] * p[j] + p[a] * u[j]) +
+                         (a == j ? pu2 : 0.0);
+        r.I(a, j) = s;
+        r.I(j, a) = s;
+      }
+    r.m = m;
+    r.h = hr + m * p;
+  }
   Inertia transformed(const SE3& aMb) const {
     Inertia r;
-    r.m = m;
-    const Vector3 hr = aMb.R * h;
-    r.h = hr + m * aMb.p;
-    r.I.noalias() = aMb.R * I * aMb.R.transpose();
-    const Matrix3 ph = skewSquare(aMb.p, hr);
-    r.I -= ph + ph.transpose() + m * skewSquare(aMb.p, aMb.p);
+    transformedTo(aMb, r);
     return r;
   }
 };

@@ -10,7 +10,7 @@ spwbc_add_gtest(test_codegen SOURCES test_codegen.cpp test_loop_roles.cpp test_c
                 LIBS mujoco::mujoco spwbc_reference_controllers)
 # the one MuJoCo <-> spwbc state map (examples/sim/mujoco_state.hpp), shared with the backend
 target_include_directories(test_codegen PRIVATE ${PROJECT_SOURCE_DIR}/examples/sim)
-set(SPWBC_CODEGEN_MODELS fourbar fourbar_reversed knee_leg fourbar_knee ankle ankle_tilted ball_weld)
+set(SPWBC_CODEGEN_MODELS fourbar fourbar_reversed knee_leg fourbar_knee ankle ankle_tilted ankle_rotated_motors ball_weld)
 spwbc_generate_model(TARGET test_codegen MJCF ${PROJECT_SOURCE_DIR}/models/biped.xml HEADER gen_biped.hpp NAMESPACE gen_biped)
 foreach(model ${SPWBC_CODEGEN_MODELS})
   spwbc_generate_model(TARGET test_codegen MJCF ${model}.xml)

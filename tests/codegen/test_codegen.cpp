@@ -9,6 +9,8 @@
 #include <mujoco/mujoco.h>
 
 #include <algorithm>
+#include <fstream>
+#include <iterator>
 #include <random>
 #include <string>
 #include <type_traits>
@@ -16,6 +18,7 @@
 
 #include "ankle.hpp"
 #include "ankle_tilted.hpp"
+#include "ankle_rotated_motors.hpp"
 #include "mujoco_backend.hpp"
 #include "mujoco_state.hpp"
 #include "ball_weld.hpp"
@@ -286,6 +289,7 @@ SPWBC_GEN_ADAPTER(fourbar_reversed)
 SPWBC_GEN_ADAPTER(knee_leg)
 SPWBC_GEN_ADAPTER(ankle)
 SPWBC_GEN_ADAPTER(ball_weld)
+SPWBC_GEN_ADAPTER(ankle_rotated_motors)
 #undef SPWBC_GEN_ADAPTER
 
 // Tolerances: ~10x the worst error measured (Release, g++-12): H, C+g ≈ 1e-16…1e-15 (MuJoCo and
@@ -386,6 +390,26 @@ TEST(CodegenMujoco, Ankle2RSS1UOtherGeometry) {
   const auto lm = ankle::makeLoopModel(model);
   EXPECT_EQ(lm.rank_forward, 6);
   EXPECT_EQ(lm.rank_inverse, 6);
+}
+
+// Motors that are axis-typed in rotated bodies (ankle_rotated_motors.xml): the generated model
+// (JointRevoluteX motors under a rotated placement: the general kernels' path) agrees with MuJoCo,
+// and the generator names no Ankle2RSS1U template for it, whose motors sit unrotated in the shank
+// with the geometry's shank-frame axis (an alias there built a model turning about the wrong axis).
+TEST(CodegenMujoco, AnkleWithRotatedAxisTypedMotors) {
+  using T = ankle_rotated_motors::Tree;
+  static_assert(std::is_same_v<typename T::template JointAt<ankle_rotated_motors::Bodies::motor_a>, JointRevoluteX>);
+  EXPECT_TRUE(ankle_rotated_motors::makeModel().axesMatchJointTypes());
+  Measured e;
+  checkAgainstMujoco<T, ankle_rotated_motors::Loops, ankle_rotated_motors::MujocoIndex>(
+      "ankle_rotated_motors.xml", ankle_rotated_motors_gen{}, 100, 0.4, e);
+  expectAgreement(e);
+  std::ifstream in(SPWBC_BINARY_DIR "/tests/codegen/spwbc_generated/test_codegen/ankle_rotated_motors.hpp");
+  ASSERT_TRUE(in.good());
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("2RSS-1U ankle"), std::string::npos);
+  EXPECT_NE(text.find("generic closures only"), std::string::npos);
+  EXPECT_EQ(text.find("using Ankle0"), std::string::npos);
 }
 
 // The generated closed-form ankle: Ankle2RSS1UClosedForm(ankleGeometry0()) against the generic SPIK

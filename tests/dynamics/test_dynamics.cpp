@@ -161,3 +161,101 @@ TEST(Dynamics, DoublePendulumClosedForm) {
   EXPECT_LT(eC.value(), 1e-12);
   EXPECT_LT(eF.value(), 1e-12);
 }
+
+// The CRBA's run-time backward pass (Tree::parent_v walk, the free-flyer root block) on trees unlike
+// the biped: a fixed root with fixed bodies inside and at a leaf, several roots, a free flyer
+// beside a second root (no root block), a free flyer with fixed children (root block), a 31-body
+// chain. Random placements (every other one rotated), axes and inertias. Against H = Σ_b J_bᵀ I_b J_b
+// with the body Jacobians of getBodyJacobian and Inertia::matrix() (no CRBA recursion, no inertia
+// transform), exactly symmetric, and the structural zeros (DoFs on different branches) never
+// written; computeAllTerms' H and C + g against crba and rnea.
+namespace {
+template <class T>
+void randomTreeModel(Model<T>& m, std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int i = 0; i < T::NB; ++i) {
+    SE3 P;
+    P.p = 0.3 * Vector3(u(rng), u(rng), u(rng));
+    if (i % 2) P.R = exp3(3.0 * Vector3(u(rng), u(rng), u(rng)).normalized() * u(rng));
+    Matrix3 A;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) A(r, c) = u(rng);
+    const Matrix3 Ic = 0.1 * A * A.transpose() + 0.01 * Matrix3::Identity();
+    m.setJoint(i, P, Vector3(u(rng), u(rng), u(rng)).normalized(),
+               Inertia::FromMassComInertia(1.0 + 0.5 * u(rng), 0.2 * Vector3(u(rng), u(rng), u(rng)), Ic));
+  }
+  staticFor<T::NB>([&](auto I) {  // axis-typed joints keep their type's axis
+    if constexpr (AxisAlignedJoint<typename T::template JointAt<I>>) m.axis[std::size_t(I)] = T::template JointAt<I>::unitAxis();
+  });
+}
+template <class T>
+Scalar crbaOnTreeWorstError(const char* name) {
+  constexpr int NV = T::NV;
+  std::mt19937 rng(kSeed + 31);
+  Model<T> m;
+  randomTreeModel(m, rng);
+  static Data<T> d, dj, dr, da;
+  WorstError e(std::string("crba vs sum of J_b' I_b J_b, ") + name);
+  int zeros_written = 0, asymmetric = 0;
+  for (int t = 0; t < 20; ++t) {
+    Vec<T::NQ> q;
+    randomConfiguration(m, rng, q);
+    const Vec<NV> v = randomVector<NV>(rng, 2.0);
+    auto related = [](int r, int c) {
+      const int br = T::bodyOfV(r), bc = T::bodyOfV(c);
+      return T::supports(br, bc) || T::supports(bc, br);
+    };
+    for (int r = 0; r < NV; ++r)
+      for (int c = 0; c < NV; ++c) d.M(r, c) = related(r, c) ? 1e300 : 0.0;  // sentinels
+    const Mat<NV, NV> H = crba(m, d, q);
+    Mat<NV, NV> Href = Mat<NV, NV>::Zero();
+    computeJointJacobians(m, dj, q);
+    for (int b = 0; b < T::NB; ++b) {
+      Mat<6, NV> Jb;
+      getBodyJacobian(m, dj, b, ReferenceFrame::Local, Jb);
+      Href += Jb.transpose() * m.inertia[std::size_t(b)].matrix() * Jb;
+    }
+    for (int r = 0; r < NV; ++r)
+      for (int c = 0; c < NV; ++c) {
+        if (!related(r, c) && H(r, c) != 0.0) ++zeros_written;
+        if (H(r, c) != H(c, r)) ++asymmetric;
+      }
+    e.add(relError(H, Href));
+    computeAllTerms(m, da, q, v);
+    e.add(relError(da.M, Href));
+    e.add(relError(da.nle, nonLinearEffects(m, dr, q, v)));
+  }
+  EXPECT_EQ(zeros_written, 0) << name;
+  EXPECT_EQ(asymmetric, 0) << name;
+  return e.value();
+}
+}  // namespace
+
+TEST(Dynamics, CrbaOnOtherTreeShapes) {
+  using FixedRoot = Tree<Link<JointFixed, -1>, Link<JointRevolute, 0>, Link<JointSpherical, 1, Actuation::Passive>,
+                         Link<JointFixed, 2>, Link<JointRevoluteX, 3>, Link<JointRevolute, 0>, Link<JointFixed, 5>>;
+  using MultiRoot = Tree<Link<JointRevolute, -1>, Link<JointSpherical, 0, Actuation::Passive>, Link<JointRevoluteY, -1>,
+                         Link<JointRevolute, 2>, Link<JointFixed, -1>, Link<JointRevolute, 4>,
+                         Link<JointSpherical, -1, Actuation::Passive>>;
+  using FreeFlyerBesideARoot = Tree<Link<JointFreeFlyer, -1, Actuation::Unactuated>, Link<JointRevolute, 0>,
+                                    Link<JointRevoluteZ, -1>, Link<JointSpherical, 2, Actuation::Passive>, Link<JointRevolute, 1>>;
+  using FreeFlyerFixedChildren =
+      Tree<Link<JointFreeFlyer, -1, Actuation::Unactuated>, Link<JointFixed, 0>, Link<JointRevolute, 1>,
+           Link<JointSpherical, 2, Actuation::Passive>, Link<JointRevoluteY, 0>, Link<JointFixed, 4>, Link<JointRevolute, 5>,
+           Link<JointFixed, 1>, Link<JointSpherical, 7, Actuation::Passive>, Link<JointFixed, 0>>;
+  static_assert(!detail::freeFlyerRootBlock<FreeFlyerBesideARoot>() && detail::freeFlyerRootBlock<FreeFlyerFixedChildren>());
+  using Chain = Tree<Link<JointFreeFlyer, -1, Actuation::Unactuated>, Link<JointRevolute, 0>, Link<JointSpherical, 1>,
+                     Link<JointRevoluteX, 2>, Link<JointRevolute, 3>, Link<JointSpherical, 4>, Link<JointRevoluteX, 5>,
+                     Link<JointRevolute, 6>, Link<JointSpherical, 7>, Link<JointRevoluteX, 8>, Link<JointRevolute, 9>,
+                     Link<JointSpherical, 10>, Link<JointRevoluteX, 11>, Link<JointRevolute, 12>, Link<JointSpherical, 13>,
+                     Link<JointRevoluteX, 14>, Link<JointRevolute, 15>, Link<JointSpherical, 16>, Link<JointRevoluteX, 17>,
+                     Link<JointRevolute, 18>, Link<JointSpherical, 19>, Link<JointRevoluteX, 20>, Link<JointRevolute, 21>,
+                     Link<JointSpherical, 22>, Link<JointRevoluteX, 23>, Link<JointRevolute, 24>, Link<JointSpherical, 25>,
+                     Link<JointRevoluteX, 26>, Link<JointRevolute, 27>, Link<JointSpherical, 28>, Link<JointRevoluteX, 29>>;
+  const Scalar worst = std::max({crbaOnTreeWorstError<FixedRoot>("fixed root"), crbaOnTreeWorstError<MultiRoot>("several roots"),
+                                 crbaOnTreeWorstError<FreeFlyerBesideARoot>("free flyer beside a root"),
+                                 crbaOnTreeWorstError<FreeFlyerFixedChildren>("free flyer, fixed children"),
+                                 crbaOnTreeWorstError<Chain>("31-body chain")});
+  // Measured 2026-12-22: 3.2e-16 (several roots) to 3.3e-15 (the chain), relative; bound ~10x.
+  EXPECT_LE(worst, 3e-14);
+}

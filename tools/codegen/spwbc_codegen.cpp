@@ -565,9 +565,16 @@ int main(int argc, char** argv) {
           B[std::size_t(rc)].type != mjJNT_BALL || !isHinge(ma) || !isHinge(mc) || B[std::size_t(ma)].parent != shank ||
           B[std::size_t(mc)].parent != shank || !B[std::size_t(ma)].actuated || !B[std::size_t(mc)].actuated)
         continue;
-      // the template's layout, with one joint type for both motors (its CrankJoint)
+      // the template's layout, with one joint type for both motors (its CrankJoint); the template
+      // places each motor unrotated in the shank with the shank-frame axis of the geometry below,
+      // so an axis-typed motor (its axis a coordinate axis of its own frame) fits only if its body
+      // is not rotated against the shank
+      const std::string crankType = jointTypeName(B[std::size_t(ma)]);
+      const bool crankFits = crankType == "JointRevolute" ||
+                             (B[std::size_t(ma)].R.isApprox(Mat3::Identity(), 1e-12) &&
+                              B[std::size_t(mc)].R.isApprox(Mat3::Identity(), 1e-12));
       const bool layout = pitch + 1 == roll && ma == pitch + 2 && ra == pitch + 3 && mc == pitch + 4 && rc == pitch + 5 &&
-                          jointTypeName(B[std::size_t(ma)]) == jointTypeName(B[std::size_t(mc)]);
+                          crankType == jointTypeName(B[std::size_t(mc)]) && crankFits;
       std::string t = "2RSS-1U ankle (loops/ankle_2rss1u.hpp): shank " + B[std::size_t(shank)].id + ", U-joint " +
                       B[std::size_t(pitch)].id + " -> " + B[std::size_t(roll)].id + ", cranks " + B[std::size_t(ma)].id +
                       " / " + B[std::size_t(mc)].id + ", rods " + B[std::size_t(ra)].id + " / " + B[std::size_t(rc)].id +
@@ -622,7 +629,7 @@ int main(int argc, char** argv) {
       } else {
         t += layout ? " Body layout = Ankle2RSS1U<" + std::to_string(shank) + ", " + std::to_string(pitch) +
                           ">::Links, but the U-joint's frames are rotated or offset: generic closures only."
-                    : " Body order (or the motors' joint types) differs from Ankle2RSS1U<Shank, First>::Links: generic closures only.";
+                    : " Body order (or the motors' joint types or frames) differs from Ankle2RSS1U<Shank, First>::Links: generic closures only.";
       }
       templates.push_back(t);
     }

@@ -25,21 +25,22 @@ namespace spwbc {
 template <class Tree>
 void computeAllTerms(const Model<Tree>& model, Data<Tree>& data, const Vec<Tree::NQ>& q, const Vec<Tree::NV>& v) {
   const Vector3 minus_g = -model.gravity;
-  staticFor<Tree::NB>([&](auto I) {
-    constexpr int i = I;
-    detail::fkPlacement<Tree, i>(model, data, q);
-    detail::jointJacobianColumns<Tree, i>(model, data);
-    detail::crbaWorldInertia<Tree, i>(model, data);
-    detail::velocityAccelerationStep<false, Tree, i>(model, data, v, nullptr);
-    Motion ag = data.a[i];
-    ag.template tail<3>().noalias() += data.oMi[i].R.transpose() * minus_g;
-    data.a_gf[i] = ag;
-    data.f[i] = detail::bodyForce(model.inertia[i], data.v[i], ag);
-  });
-  staticForReverse<Tree::NB>([&](auto I) {
-    constexpr int i = I;
-    detail::rneaBackwardStep<Tree, i>(model, data, data.nle);
-  });
+  // Run-time loops over the bodies, one copy of each step per joint type (visitJoint).
+  for (int i = 0; i < Tree::NB; ++i)
+    visitJoint<Tree>(i, [&](auto J) {
+      using JT = typename decltype(J)::type;
+      const std::size_t b = std::size_t(i);
+      detail::fkPlacementOf<Tree, JT>(model, data, q, i);
+      detail::jointJacobianColumnsOf<Tree, JT>(model, data, i);
+      detail::crbaWorldInertia(model, data, i);
+      detail::velocityAccelerationStepOf<false, Tree, JT>(model, data, v, nullptr, i);
+      Motion ag = data.a[b];
+      ag.template tail<3>().noalias() += data.oMi[b].R.transpose() * minus_g;
+      data.a_gf[b] = ag;
+      data.f[b] = detail::bodyForce(model.inertia[b], data.v[b], ag);
+    });
+  for (int i = Tree::NB - 1; i >= 0; --i)
+    visitJoint<Tree>(i, [&](auto J) { detail::rneaBackwardStepOf<Tree, typename decltype(J)::type>(model, data, data.nle, i); });
   detail::crbaBackwardPass(data);
 }
 

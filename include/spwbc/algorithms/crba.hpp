@@ -16,9 +16,9 @@ namespace spwbc {
 
 namespace detail {
 /// Forward step of the CRBA for body i: oI_i, the inertia in the World frame (needs data.oMi[i]).
-template <class Tree, int i>
-SPWBC_INLINE void crbaWorldInertia(const Model<Tree>& model, Data<Tree>& data) {
-  model.inertia[i].transformedTo(data.oMi[i], data.Ycrb[i]);
+template <class Tree>
+SPWBC_INLINE void crbaWorldInertia(const Model<Tree>& model, Data<Tree>& data, int i) {
+  model.inertia[std::size_t(i)].transformedTo(data.oMi[std::size_t(i)], data.Ycrb[std::size_t(i)]);
 }
 /// Backward pass of the CRBA (needs data.J and data.Ycrb = oI complete), one run-time loop over the
 /// bodies from the leaves to the root and over each body's DoFs c (compile-time tables, no
@@ -69,12 +69,13 @@ inline void crbaBackwardPass(Data<Tree>& data) {
 /// H(q) in data.M (full symmetric).
 template <class Tree>
 const Mat<Tree::NV, Tree::NV>& crba(const Model<Tree>& model, Data<Tree>& data, const Vec<Tree::NQ>& q) {
-  staticFor<Tree::NB>([&](auto I) {
-    constexpr int i = I;
-    detail::fkPlacement<Tree, i>(model, data, q);
-    detail::jointJacobianColumns<Tree, i>(model, data);
-    detail::crbaWorldInertia<Tree, i>(model, data);
-  });
+  for (int i = 0; i < Tree::NB; ++i)  // one step per joint type (visitJoint)
+    visitJoint<Tree>(i, [&](auto J) {
+      using JT = typename decltype(J)::type;
+      detail::fkPlacementOf<Tree, JT>(model, data, q, i);
+      detail::jointJacobianColumnsOf<Tree, JT>(model, data, i);
+      detail::crbaWorldInertia(model, data, i);
+    });
   detail::crbaBackwardPass(data);
   return data.M;
 }

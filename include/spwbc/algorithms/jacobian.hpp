@@ -14,11 +14,15 @@ namespace spwbc {
 
 namespace detail {
 /// Columns of data.J for joint i: its motion subspace in the World frame, oX_i S_i (needs data.oMi[i]).
+template <class Tree, class J>
+SPWBC_INLINE void jointJacobianColumnsOf(const Model<Tree>& model, Data<Tree>& data, int i) {
+  const std::size_t b = std::size_t(i);
+  if constexpr (J::NV > 0)
+    worldMotionSubspace<J>(data.oMi[b], model.axis[b], data.J.template middleCols<J::NV>(Tree::idx_v[b]));
+}
 template <class Tree, int i>
 inline void jointJacobianColumns(const Model<Tree>& model, Data<Tree>& data) {
-  using J = typename Tree::template JointAt<i>;
-  if constexpr (J::NV > 0)
-    worldMotionSubspace<J>(data.oMi[i], model.axis[i], data.J.template middleCols<J::NV>(Tree::idx_v[i]));
+  jointJacobianColumnsOf<Tree, typename Tree::template JointAt<i>>(model, data, i);
 }
 /// data.J from the placements already in data.oMi (computeJointJacobians without the FK pass).
 template <class Tree>

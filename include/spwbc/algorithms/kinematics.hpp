@@ -13,52 +13,60 @@
 namespace spwbc {
 
 namespace detail {
-/// λ(i)M_i = jointPlacement_i * M_J(q_i); with WithWorld also oM_i = oM_λ(i) λ(i)M_i.
-/// RNEA and CRBA only need the local placements (WithWorld = false).
-template <class Tree, int i, bool WithWorld = true>
-inline void fkPlacement(const Model<Tree>& model, Data<Tree>& data, const Vec<Tree::NQ>& q) {
-  using J = typename Tree::template JointAt<i>;
-  constexpr int p = Tree::parents[i];
-  const SE3& P = model.jointPlacement[i];
-  SE3& M = data.liMi[i];
+/// λ(i)M_i = jointPlacement_i * M_J(q_i); with WithWorld also oM_i = oM_λ(i) λ(i)M_i, for body i
+/// (a run-time index) whose joint type is J. RNEA and CRBA only need the local placements
+/// (WithWorld = false).
+template <class Tree, class J, bool WithWorld = true>
+SPWBC_INLINE void fkPlacementOf(const Model<Tree>& model, Data<Tree>& data, const Vec<Tree::NQ>& q, int i) {
+  const std::size_t b = std::size_t(i);
+  const int p = Tree::parents[b];
+  const SE3& P = model.jointPlacement[b];
+  SE3& M = data.liMi[b];
   if constexpr (J::kind == JointKind::Revolute || J::kind == JointKind::Spherical) {
     // M_J is a pure rotation: skip the translation product, and the rotation product when the
     // placement has none (the common case).
     const Matrix3& Rp = P.R;
     if (isIdentityRotation(Rp)) {
-      J::rotation(model.axis[i], q.template segment<J::NQ>(Tree::idx_q[i]), M.R);
-      if constexpr (WithWorld && p >= 0 && AxisAlignedJoint<J>) {
-        // oR_i = oR_λ R_J(q) by columns: column Axis is oR_λ's, the other two are rotated by (c, s)
-        // in their plane (12 products instead of 27).
-        constexpr int k = J::axis_index, a = (k + 1) % 3, b = (k + 2) % 3;
-        const Scalar c = M.R(a, a), sn = M.R(b, a);
-        const SE3& oMp = data.oMi[p];
-        SE3& oM = data.oMi[i];
-        oM.R.col(k) = oMp.R.col(k);
-        oM.R.col(a) = c * oMp.R.col(a) + sn * oMp.R.col(b);
-        oM.R.col(b) = c * oMp.R.col(b) - sn * oMp.R.col(a);
-        M.p = P.p;
-        oM.p.noalias() = oMp.R * P.p;
-        oM.p += oMp.p;
-        return;
+      J::rotation(model.axis[b], q.template segment<J::NQ>(Tree::idx_q[b]), M.R);
+      if constexpr (WithWorld && AxisAlignedJoint<J>) {
+        if (p >= 0) {
+          // oR_i = oR_λ R_J(q) by columns: column Axis is oR_λ's, the other two are rotated by
+          // (c, s) in their plane (12 products instead of 27).
+          constexpr int k = J::axis_index, ka = (k + 1) % 3, kb = (k + 2) % 3;
+          const Scalar c = M.R(ka, ka), sn = M.R(kb, ka);
+          const SE3& oMp = data.oMi[std::size_t(p)];
+          SE3& oM = data.oMi[b];
+          oM.R.col(k) = oMp.R.col(k);
+          oM.R.col(ka) = c * oMp.R.col(ka) + sn * oMp.R.col(kb);
+          oM.R.col(kb) = c * oMp.R.col(kb) - sn * oMp.R.col(ka);
+          M.p = P.p;
+          oM.p.noalias() = oMp.R * P.p;
+          oM.p += oMp.p;
+          return;
+        }
       }
     } else {
       Matrix3 RJ;
-      J::rotation(model.axis[i], q.template segment<J::NQ>(Tree::idx_q[i]), RJ);
+      J::rotation(model.axis[b], q.template segment<J::NQ>(Tree::idx_q[b]), RJ);
       M.R.noalias() = Rp * RJ;
     }
     M.p = P.p;
   } else if constexpr (J::NQ > 0) {
-    M = P * J::transform(model.axis[i], q.template segment<J::NQ>(Tree::idx_q[i]));
+    M = P * J::transform(model.axis[b], q.template segment<J::NQ>(Tree::idx_q[b]));
   } else {
     M = P;
   }
   if constexpr (WithWorld) {
-    if constexpr (p < 0)
-      data.oMi[i] = M;
+    if (p < 0)
+      data.oMi[b] = M;
     else
-      data.oMi[i] = data.oMi[p] * M;
+      data.oMi[b] = data.oMi[std::size_t(p)] * M;
   }
+}
+/// The same for body i known at compile time.
+template <class Tree, int i, bool WithWorld = true>
+inline void fkPlacement(const Model<Tree>& model, Data<Tree>& data, const Vec<Tree::NQ>& q) {
+  fkPlacementOf<Tree, typename Tree::template JointAt<i>, WithWorld>(model, data, q, i);
 }
 }  // namespace detail
 
@@ -88,24 +96,23 @@ namespace detail {
 /// Velocity and acceleration of body i from its parent's (needs data.liMi[i]); WithAcceleration =
 /// false is the step at v̇ = 0 (the bias acceleration):
 ///   v_i = iX_λ v_λ + S_i q̇_i,   a_i = iX_λ a_λ + v_i × S_i q̇_i (+ S_i q̈_i).
-template <bool WithAcceleration, class Tree, int i>
-SPWBC_INLINE void velocityAccelerationStep(const Model<Tree>& model, Data<Tree>& data, const Vec<Tree::NV>& v,
-                                           const Vec<Tree::NV>* a) {
-  using J = typename Tree::template JointAt<i>;
-  constexpr int p = Tree::parents[i];
+template <bool WithAcceleration, class Tree, class J>
+SPWBC_INLINE void velocityAccelerationStepOf(const Model<Tree>& model, Data<Tree>& data, const Vec<Tree::NV>& v,
+                                             const Vec<Tree::NV>* a, int i) {
+  const std::size_t b = std::size_t(i);
+  const int p = Tree::parents[b];
   Motion vi = Motion::Zero(), ai = Motion::Zero();
-  if constexpr (p >= 0) {
-    const bool plain = isIdentityRotation(model.jointPlacement[i].R);
-    vi = childActInvMotion<J>(data.liMi[i], plain, data.v[p]);
-    ai = childActInvMotion<J>(data.liMi[i], plain, data.a[p]);
+  if (p >= 0) {
+    const bool plain = isIdentityRotation(model.jointPlacement[b].R);
+    vi = childActInvMotion<J>(data.liMi[b], plain, data.v[std::size_t(p)]);
+    ai = childActInvMotion<J>(data.liMi[b], plain, data.a[std::size_t(p)]);
   }
   if constexpr (J::NV > 0) {
-    addJointMotion<J>(model.axis[i], v.template segment<J::NV>(Tree::idx_v[i]), vi, ai);
-    if constexpr (WithAcceleration)
-      addJointAcceleration<J>(model.axis[i], a->template segment<J::NV>(Tree::idx_v[i]), ai);
+    addJointMotion<J>(model.axis[b], v.template segment<J::NV>(Tree::idx_v[b]), vi, ai);
+    if constexpr (WithAcceleration) addJointAcceleration<J>(model.axis[b], a->template segment<J::NV>(Tree::idx_v[b]), ai);
   }
-  data.v[i] = vi;
-  data.a[i] = ai;
+  data.v[b] = vi;
+  data.a[b] = ai;
 }
 
 /// Forward pass of placements, velocities and accelerations; WithAcceleration = false is the pass at
@@ -113,10 +120,12 @@ SPWBC_INLINE void velocityAccelerationStep(const Model<Tree>& model, Data<Tree>&
 template <bool WithAcceleration, class Tree>
 void fkVelocityAcceleration(const Model<Tree>& model, Data<Tree>& data, const Vec<Tree::NQ>& q,
                             const Vec<Tree::NV>& v, const Vec<Tree::NV>* a) {
-  staticFor<Tree::NB>([&](auto I) {
-    detail::fkPlacement<Tree, I>(model, data, q);
-    velocityAccelerationStep<WithAcceleration, Tree, I>(model, data, v, a);
-  });
+  for (int i = 0; i < Tree::NB; ++i)  // a run-time loop: one step per joint type (visitJoint)
+    visitJoint<Tree>(i, [&](auto J) {
+      using JT = typename decltype(J)::type;
+      fkPlacementOf<Tree, JT>(model, data, q, i);
+      velocityAccelerationStepOf<WithAcceleration, Tree, JT>(model, data, v, a, i);
+    });
 }
 }  // namespace detail
 

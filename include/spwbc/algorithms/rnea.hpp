@@ -11,14 +11,14 @@
 namespace spwbc {
 
 namespace detail {
-/// Backward step of the RNEA for body i: τ_i = S_iᵀ f_i;  f_λ(i) += λ(i)X*_i f_i.
-template <class Tree, int i, class Out>
-SPWBC_INLINE void rneaBackwardStep(const Model<Tree>& model, Data<Tree>& data, Out& tau) {
-  using J = typename Tree::template JointAt<i>;
-  constexpr int p = Tree::parents[i];
-  if constexpr (J::NV > 0) tau.template segment<J::NV>(Tree::idx_v[i]) = J::projectForce(model.axis[i], data.f[i]);
-  if constexpr (p >= 0)
-    data.f[p] += childActForce<J>(data.liMi[i], isIdentityRotation(model.jointPlacement[i].R), data.f[i]);
+/// Backward step of the RNEA for body i (joint type J): τ_i = S_iᵀ f_i;  f_λ(i) += λ(i)X*_i f_i.
+template <class Tree, class J, class Out>
+SPWBC_INLINE void rneaBackwardStepOf(const Model<Tree>& model, Data<Tree>& data, Out& tau, int i) {
+  const std::size_t b = std::size_t(i);
+  const int p = Tree::parents[b];
+  if constexpr (J::NV > 0) tau.template segment<J::NV>(Tree::idx_v[b]) = J::projectForce(model.axis[b], data.f[b]);
+  if (p >= 0)
+    data.f[std::size_t(p)] += childActForce<J>(data.liMi[b], isIdentityRotation(model.jointPlacement[b].R), data.f[b]);
 }
 
 /// Net force of a body, f = I a + v ×* I v (Newton-Euler, body frame).
@@ -26,37 +26,48 @@ SPWBC_INLINE Force bodyForce(const Inertia& Y, const Motion& v, const Motion& a)
   return Y * a + crossForce(v, Y * v);
 }
 
+/// Forward step of the RNEA for body i (joint type J): λ(i)M_i, v_i, a_i (with the gravity offset)
+/// and f_i.
+template <bool WithVelocity, bool WithAcceleration, class Tree, class J>
+SPWBC_INLINE void rneaForwardStepOf(const Model<Tree>& model, Data<Tree>& data, const Vec<Tree::NQ>& q,
+                                    const Vec<Tree::NV>* v, const Vec<Tree::NV>* a, const Motion& a0, int i) {
+  const std::size_t b = std::size_t(i);
+  const int p = Tree::parents[b];
+  fkPlacementOf<Tree, J, false>(model, data, q, i);
+  const bool plain = isIdentityRotation(model.jointPlacement[b].R);
+  Motion vi = Motion::Zero(), ai;
+  if (p >= 0) {
+    if constexpr (WithVelocity) vi = childActInvMotion<J>(data.liMi[b], plain, data.v[std::size_t(p)]);
+    ai = childActInvMotion<J>(data.liMi[b], plain, data.a_gf[std::size_t(p)]);
+  } else {
+    ai = childActInvMotion<J>(data.liMi[b], plain, a0);
+  }
+  if constexpr (J::NV > 0) {
+    if constexpr (WithVelocity) addJointMotion<J>(model.axis[b], v->template segment<J::NV>(Tree::idx_v[b]), vi, ai);
+    if constexpr (WithAcceleration) addJointAcceleration<J>(model.axis[b], a->template segment<J::NV>(Tree::idx_v[b]), ai);
+  }
+  data.v[b] = vi;
+  data.a_gf[b] = ai;
+  if constexpr (WithVelocity)
+    data.f[b] = bodyForce(model.inertia[b], vi, ai);
+  else
+    data.f[b] = model.inertia[b] * ai;
+}
+
+/// The RNEA as two run-time loops over the bodies (Tree tables; visitJoint picks each body's joint
+/// type), so its code holds one forward and one backward step per distinct joint type rather than
+/// one per body (docs/benchmarks.md: code size).
 template <bool WithVelocity, bool WithAcceleration, class Tree, class Out>
 void rneaImpl(const Model<Tree>& model, Data<Tree>& data, const Vec<Tree::NQ>& q, const Vec<Tree::NV>* v,
               const Vec<Tree::NV>* a, Out& tau) {
   Motion a0 = Motion::Zero();
   a0.tail<3>() = -model.gravity;
-  staticFor<Tree::NB>([&](auto I) {
-    constexpr int i = I;
-    using J = typename Tree::template JointAt<i>;
-    constexpr int p = Tree::parents[i];
-    detail::fkPlacement<Tree, i, false>(model, data, q);
-    const bool plain = isIdentityRotation(model.jointPlacement[i].R);
-    Motion vi = Motion::Zero(), ai;
-    if constexpr (p >= 0) {
-      if constexpr (WithVelocity) vi = childActInvMotion<J>(data.liMi[i], plain, data.v[p]);
-      ai = childActInvMotion<J>(data.liMi[i], plain, data.a_gf[p]);
-    } else {
-      ai = childActInvMotion<J>(data.liMi[i], plain, a0);
-    }
-    if constexpr (J::NV > 0) {
-      if constexpr (WithVelocity) addJointMotion<J>(model.axis[i], v->template segment<J::NV>(Tree::idx_v[i]), vi, ai);
-      if constexpr (WithAcceleration)
-        addJointAcceleration<J>(model.axis[i], a->template segment<J::NV>(Tree::idx_v[i]), ai);
-    }
-    data.v[i] = vi;
-    data.a_gf[i] = ai;
-    if constexpr (WithVelocity)
-      data.f[i] = bodyForce(model.inertia[i], vi, ai);
-    else
-      data.f[i] = model.inertia[i] * ai;
-  });
-  staticForReverse<Tree::NB>([&](auto I) { rneaBackwardStep<Tree, I>(model, data, tau); });
+  for (int i = 0; i < Tree::NB; ++i)
+    visitJoint<Tree>(i, [&](auto J) {
+      rneaForwardStepOf<WithVelocity, WithAcceleration, Tree, typename decltype(J)::type>(model, data, q, v, a, a0, i);
+    });
+  for (int i = Tree::NB - 1; i >= 0; --i)
+    visitJoint<Tree>(i, [&](auto J) { rneaBackwardStepOf<Tree, typename decltype(J)::type>(model, data, tau, i); });
 }
 }  // namespace detail
 

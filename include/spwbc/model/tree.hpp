@@ -14,6 +14,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <tuple>
+#include <type_traits>
 #include <utility>
 
 #include "spwbc/model/joints.hpp"
@@ -101,6 +102,27 @@ constexpr std::array<int, N> indicesV(const std::array<int, NB>& nvs, const std:
       for (int j = 0; j < nvs[i]; ++j) r[std::size_t(n++)] = idx[i] + j;
   return r;
 }
+/// A list of types; UniqueTypes_t<Ts...> keeps the first occurrence of each.
+template <class... Ts>
+struct TypeList {};
+template <class L, class... Ts>
+struct UniqueTypes {
+  using type = L;
+};
+template <class... Us, class T, class... Ts>
+struct UniqueTypes<TypeList<Us...>, T, Ts...> {
+  using type = typename UniqueTypes<std::conditional_t<(std::is_same_v<T, Us> || ...), TypeList<Us...>, TypeList<Us..., T>>,
+                                    Ts...>::type;
+};
+template <class... Ts>
+using UniqueTypes_t = typename UniqueTypes<TypeList<>, Ts...>::type;
+/// Position of T in the list (-1 if absent).
+template <class T, class... Us>
+constexpr int typeIndex(TypeList<Us...>) {
+  int i = 0, r = -1;
+  ((std::is_same_v<T, Us> ? (r = i, ++i) : ++i), ...);
+  return r;
+}
 }  // namespace detail
 
 template <class... Links>
@@ -112,6 +134,10 @@ struct Tree {
   using LinkAt = std::tuple_element_t<std::size_t(i), std::tuple<Links...>>;
   template <int i>
   using JointAt = typename LinkAt<i>::Joint;
+
+  /// The tree's distinct joint types, and each body's position in that list (visitJoint).
+  using JointTypes = detail::UniqueTypes_t<typename Links::Joint...>;
+  static constexpr std::array<int, NB> joint_type{detail::typeIndex<typename Links::Joint>(JointTypes{})...};
 
   static constexpr std::array<int, NB> parents{Links::parent...};
   static constexpr std::array<int, NB> nqs{Links::Joint::NQ...};
@@ -208,6 +234,18 @@ struct Tree {
   static constexpr std::array<int, NV_BASE + NV_SERIAL> base_serial_v =
       detail::indicesV<NV_BASE + NV_SERIAL>(nvs, idx_v, kinds, actuations, mechanisms, detail::DofClass::BaseOrSerial);
 };
+
+/// Calls f(std::type_identity<J>{}) with J the joint type of body i, chosen at run time among the
+/// tree's distinct joint types (Tree::JointTypes): a run-time loop over the bodies then holds one
+/// copy of f per joint type, not one per body.
+template <class Tree, class F>
+SPWBC_INLINE void visitJoint(int i, F&& f) {
+  const int t = Tree::joint_type[std::size_t(i)];
+  [&]<class... Js>(detail::TypeList<Js...>) {
+    int k = 0;
+    static_cast<void>(((t == k++ ? (f(std::type_identity<Js>{}), true) : false) || ...));
+  }(typename Tree::JointTypes{});
+}
 
 /// Calls f(std::integral_constant<int, i>{}) for i = 0 .. N-1 (fully unrolled at compile time).
 template <int N, class F>

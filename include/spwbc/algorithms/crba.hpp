@@ -69,13 +69,12 @@ inline void crbaBackwardPass(Data<Tree>& data) {
 /// H(q) in data.M (full symmetric).
 template <class Tree>
 const Mat<Tree::NV, Tree::NV>& crba(const Model<Tree>& model, Data<Tree>& data, const Vec<Tree::NQ>& q) {
-  for (int i = 0; i < Tree::NB; ++i)  // one step per joint type (visitJoint)
-    visitJoint<Tree>(i, [&](auto J) {
-      using JT = typename decltype(J)::type;
-      detail::fkPlacementOf<Tree, JT>(model, data, q, i);
-      detail::jointJacobianColumnsOf<Tree, JT>(model, data, i);
-      detail::crbaWorldInertia(model, data, i);
-    });
+  staticFor<Tree::NB>([&](auto I) {
+    constexpr int i = I;
+    detail::fkPlacement<Tree, i>(model, data, q);
+    detail::jointJacobianColumns<Tree, i>(model, data);
+    detail::crbaWorldInertia(model, data, i);
+  });
   detail::crbaBackwardPass(data);
   return data.M;
 }

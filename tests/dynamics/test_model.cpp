@@ -50,6 +50,26 @@ constexpr bool parentWalksMatchSupport() {
 }
 static_assert(parentWalksMatchSupport<MixedTree>() && parentWalksMatchSupport<BipedTree>());
 
+// The distinct joint types (first occurrence order) and each body's index into them (visitJoint).
+static_assert(std::is_same_v<MixedTree::JointTypes,
+                             detail::TypeList<JointFreeFlyer, JointRevolute, JointFixed, JointSpherical>>);
+static_assert(MixedTree::joint_type == std::array<int, 5>{0, 1, 2, 3, 1});
+static_assert(std::is_same_v<BipedTree::JointTypes, detail::TypeList<JointFreeFlyer, JointRevoluteZ, JointRevoluteX,
+                                                                     JointRevoluteY, JointSpherical>>);
+
+TEST(Model, VisitJointCallsEachBodysJointType) {
+  std::array<JointKind, MixedTree::NB> seen{};
+  std::array<int, MixedTree::NB> nv{};
+  for (int i = 0; i < MixedTree::NB; ++i)
+    visitJoint<MixedTree>(i, [&](auto J) {
+      using JT = typename decltype(J)::type;
+      seen[std::size_t(i)] = JT::kind;
+      nv[std::size_t(i)] = JT::NV;
+    });
+  EXPECT_EQ(seen, MixedTree::kinds);
+  EXPECT_EQ(nv, MixedTree::nvs);
+}
+
 // The biped: 6 + 2 x (6 serial + 2 motors + 2 x 3 ball) = 34, 12 actuated DoFs.
 static_assert(BipedTree::base_serial_v.size() == 18, "RD-WBC accelerations: 6 base + 12 serial");
 static_assert(BipedTree::parallel_v.size() == 16, "FD - RD variables = 16 (Table V)");

@@ -20,13 +20,6 @@ template <class Tree>
 SPWBC_INLINE void crbaWorldInertia(const Model<Tree>& model, Data<Tree>& data, int i) {
   model.inertia[std::size_t(i)].transformedTo(data.oMi[std::size_t(i)], data.Ycrb[std::size_t(i)]);
 }
-/// Backward pass of the CRBA (needs data.J and data.Ycrb = oI complete), one run-time loop over the
-/// bodies from the leaves to the root and over each body's DoFs c (compile-time tables, no
-/// per-body code, so the pass is a few hundred bytes of code whatever the tree):
-///   F_c = I^c_i J_c;   H_kc = H_ck = J_kᵀ F_c  for k = c, parent_v[c], ... (every DoF moving i;
-///   a free-flyer root's six DoFs by one 6 × 6 product, freeFlyerRootBlock);
-///   I^c_λ(i) += I^c_i.
-/// H_kc and H_ck are one product, so H == Hᵀ exactly (also inside a multi-DoF joint's block).
 /// A free-flyer root whose six DoFs move every body (a floating-base robot): the walk stops at them
 /// and their six rows of column c are one fixed-size product J_rootᵀ F_c (no per-DoF indexing).
 template <class Tree>
@@ -36,6 +29,13 @@ constexpr bool freeFlyerRootBlock() {
     if (!Tree::supports(0, b)) return false;
   return true;
 }
+/// Backward pass of the CRBA (needs data.J and data.Ycrb = oI complete), one run-time loop over the
+/// bodies from the leaves to the root and over each body's DoFs c (compile-time tables, no
+/// per-body code, so the pass is a few hundred bytes of code whatever the tree):
+///   F_c = I^c_i J_c;   H_kc = H_ck = J_kᵀ F_c  for k = c, parent_v[c], ... (every DoF moving i;
+///   a free-flyer root's six DoFs by one 6 × 6 product, freeFlyerRootBlock);
+///   I^c_λ(i) += I^c_i.
+/// H_kc and H_ck are one product, so H == Hᵀ exactly (also inside a multi-DoF joint's block).
 template <class Tree>
 inline void crbaBackwardPass(Data<Tree>& data) {
   constexpr bool root_block = freeFlyerRootBlock<Tree>();

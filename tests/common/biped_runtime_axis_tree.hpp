@@ -5,36 +5,34 @@
 // makeBipedRuntimeAxisModel() copies every parameter of robots::makeBipedModel(). Used by the
 // dynamics tests (the general kernels against the axis-typed ones) and bench_dynamics (what the
 // axis types save).
+#include <type_traits>
+
 #include "spwbc/robots/biped.hpp"
 
 namespace spwbc::test {
 
-// clang-format off
-using BipedRuntimeAxisTree = Tree<
-    Link<JointFreeFlyer, -1, Actuation::Unactuated>,                          // 0 pelvis
-    Link<JointRevolute, 0, Actuation::Actuated>,                              // 1 l_hip_yaw
-    Link<JointRevolute, 1, Actuation::Actuated>,                              // 2 l_hip_roll
-    Link<JointRevolute, 2, Actuation::Actuated>,                              // 3 l_hip_pitch
-    Link<JointRevolute, 3, Actuation::Actuated>,                              // 4 l_knee
-    Link<JointRevolute, 4, Actuation::Passive>,                               // 5 l_ankle_pitch
-    Link<JointRevolute, 5, Actuation::Passive>,                               // 6 l_ankle_roll
-    Link<JointRevolute, 4, Actuation::Actuated, Mechanism::Parallel>,         // 7 l_motor_a
-    Link<JointSpherical, 7, Actuation::Passive, Mechanism::Parallel>,         // 8 l_rod_a
-    Link<JointRevolute, 4, Actuation::Actuated, Mechanism::Parallel>,         // 9 l_motor_b
-    Link<JointSpherical, 9, Actuation::Passive, Mechanism::Parallel>,         // 10 l_rod_b
-    Link<JointRevolute, 0, Actuation::Actuated>,                              // 11 r_hip_yaw
-    Link<JointRevolute, 11, Actuation::Actuated>,                             // 12 r_hip_roll
-    Link<JointRevolute, 12, Actuation::Actuated>,                             // 13 r_hip_pitch
-    Link<JointRevolute, 13, Actuation::Actuated>,                             // 14 r_knee
-    Link<JointRevolute, 14, Actuation::Passive>,                              // 15 r_ankle_pitch
-    Link<JointRevolute, 15, Actuation::Passive>,                              // 16 r_ankle_roll
-    Link<JointRevolute, 14, Actuation::Actuated, Mechanism::Parallel>,        // 17 r_motor_a
-    Link<JointSpherical, 17, Actuation::Passive, Mechanism::Parallel>,        // 18 r_rod_a
-    Link<JointRevolute, 14, Actuation::Actuated, Mechanism::Parallel>,        // 19 r_motor_b
-    Link<JointSpherical, 19, Actuation::Passive, Mechanism::Parallel>>;       // 20 r_rod_b
-// clang-format on
+/// A tree's Link with an axis-typed revolute joint replaced by the run-time-axis JointRevolute.
+template <class L>
+struct RuntimeAxisLink {
+  using type = L;
+};
+template <int A, int P, Actuation Ac, Mechanism Me>
+struct RuntimeAxisLink<Link<JointRevoluteAxis<A>, P, Ac, Me>> {
+  using type = Link<JointRevolute, P, Ac, Me>;
+};
+template <class T>
+struct RuntimeAxisTree;
+template <class... Ls>
+struct RuntimeAxisTree<Tree<Ls...>> {
+  using type = Tree<typename RuntimeAxisLink<Ls>::type...>;
+};
+
+/// robots::BipedTree with every JointRevoluteX/Y/Z replaced by JointRevolute.
+using BipedRuntimeAxisTree = RuntimeAxisTree<robots::BipedTree>::type;
 static_assert(BipedRuntimeAxisTree::kinds == robots::BipedTree::kinds &&
               BipedRuntimeAxisTree::parents == robots::BipedTree::parents);
+static_assert(std::is_same_v<BipedRuntimeAxisTree::JointAt<1>, JointRevolute> &&
+              std::is_same_v<BipedRuntimeAxisTree::JointAt<8>, JointSpherical>);
 
 /// Model<BipedRuntimeAxisTree> with every parameter of the reference biped.
 inline Model<BipedRuntimeAxisTree> makeBipedRuntimeAxisModel() {

@@ -596,8 +596,7 @@ int main(int argc, char** argv) {
           << "()): its motorAngles(pitch, roll) are\n/// the q of " << B[std::size_t(ma)].id << " / "
           << B[std::size_t(mc)].id << " that close the loops at those q of " << bp.id << " / " << br.id << ".\n";
         g << "using Ankle" << k << " = spwbc::Ankle2RSS1U<" << shank << ", " << pitch << ", spwbc::"
-          << jointTypeName(bp) << ", spwbc::" << jointTypeName(br) << ", spwbc::" << jointTypeName(B[std::size_t(ma)])
-          << ">;\n";
+          << jointTypeName(bp) << ", spwbc::" << jointTypeName(br) << ", spwbc::" << crankType << ">;\n";
         g << "static_assert(spwbc::linksPlacedAt<Tree, " << pitch << ", Ankle" << k << "::Links>());\n";
         g << "inline spwbc::Ankle2RSS1UGeometry ankleGeometry" << k << "() {\n  spwbc::Ankle2RSS1UGeometry g;\n";
         g << "  g.ujoint = " << vec3(bp.p) << ";\n";

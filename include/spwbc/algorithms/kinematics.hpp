@@ -25,6 +25,7 @@ SPWBC_INLINE void fkPlacementOf(const Model<Tree>& model, Data<Tree>& data, cons
   if constexpr (J::kind == JointKind::Revolute || J::kind == JointKind::Spherical) {
     // M_J is a pure rotation: skip the translation product, and the rotation product when the
     // placement has none (the common case).
+    M.p = P.p;
     const Matrix3& Rp = P.R;
     if (isIdentityRotation(Rp)) {
       J::rotation(model.axis[b], q.template segment<J::NQ>(Tree::idx_q[b]), M.R);
@@ -39,7 +40,6 @@ SPWBC_INLINE void fkPlacementOf(const Model<Tree>& model, Data<Tree>& data, cons
           oM.R.col(k) = oMp.R.col(k);
           oM.R.col(ka) = c * oMp.R.col(ka) + sn * oMp.R.col(kb);
           oM.R.col(kb) = c * oMp.R.col(kb) - sn * oMp.R.col(ka);
-          M.p = P.p;
           oM.p.noalias() = oMp.R * P.p;
           oM.p += oMp.p;
           return;
@@ -50,7 +50,6 @@ SPWBC_INLINE void fkPlacementOf(const Model<Tree>& model, Data<Tree>& data, cons
       J::rotation(model.axis[b], q.template segment<J::NQ>(Tree::idx_q[b]), RJ);
       M.R.noalias() = Rp * RJ;
     }
-    M.p = P.p;
   } else if constexpr (J::NQ > 0) {
     M = P * J::transform(model.axis[b], q.template segment<J::NQ>(Tree::idx_q[b]));
   } else {

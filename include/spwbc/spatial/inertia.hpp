@@ -50,20 +50,6 @@ struct Inertia {
     return f;
   }
 
-  /// Column-wise I_O S for a 6×k block (e.g. a joint motion subspace).
-  template <class In>
-  Mat<6, In::ColsAtCompileTime> mulBlock(const Eigen::MatrixBase<In>& in) const {
-    Mat<6, In::ColsAtCompileTime> out;
-    for (Eigen::Index k = 0; k < in.cols(); ++k) {
-      const Vector3 w = in.template block<3, 1>(0, k);
-      const Vector3 v = in.template block<3, 1>(3, k);
-      out.template block<3, 1>(0, k).noalias() = I * w;
-      out.template block<3, 1>(0, k) += h.cross(v);
-      out.template block<3, 1>(3, k) = m * v - h.cross(w);
-    }
-    return out;
-  }
-
   /// The 6×6 matrix.
   Matrix6 matrix() const {
     Matrix6 M;

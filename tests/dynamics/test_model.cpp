@@ -74,6 +74,31 @@ TEST(Model, VisitJointCallsEachBodysJointType) {
 static_assert(BipedTree::base_serial_v.size() == 18, "RD-WBC accelerations: 6 base + 12 serial");
 static_assert(BipedTree::parallel_v.size() == 16, "FD - RD variables = 16 (Table V)");
 
+// Ball and free-flyer joints take the rotation of q / |q| for a quaternion of any norm (one division,
+// no square root: detail::rotationOfQuaternion), against Eigen's normalized().toRotationMatrix().
+TEST(Model, BallAndFreeFlyerRotationIsThatOfTheNormalisedQuaternion) {
+  std::mt19937 rng(kSeed + 5);
+  std::uniform_real_distribution<double> log_norm(-3.0, 3.0);
+  WorstError e_R("rotation vs Eigen's normalized quaternion"), e_orth("RᵀR - 1");
+  for (int k = 0; k < 4000; ++k) {
+    Vector4 q4 = randomVector<4>(rng, 1.0).normalized();
+    if (k % 2) q4 *= std::pow(10.0, log_norm(rng));  // norms 1e-3 ... 1e3; even k: unit
+    const Matrix3 Rref = Quaternion(q4[3], q4[0], q4[1], q4[2]).normalized().toRotationMatrix();
+    Matrix3 R;
+    JointSpherical::rotation(Vector3::UnitZ(), q4, R);
+    Vec<7> qf;
+    qf << randomVector<3>(rng, 1.0), q4;
+    const SE3 M = JointFreeFlyer::transform(Vector3::UnitZ(), qf);
+    e_R.add((R - Rref).cwiseAbs().maxCoeff());
+    e_R.add((M.R - Rref).cwiseAbs().maxCoeff() + (M.p - qf.head<3>()).norm());
+    e_orth.add((R.transpose() * R - Matrix3::Identity()).cwiseAbs().maxCoeff());
+  }
+  // Measured 2026-12-22: 8.9e-16 against Eigen (a few ulps: the normalisation is rounded
+  // differently), RᵀR - 1 1.3e-15; bounds ~5x.
+  EXPECT_LE(e_R.value(), 5e-15);
+  EXPECT_LE(e_orth.value(), 5e-15);
+}
+
 TEST(Model, IntegrateDifferenceRoundTrip) {
   const auto model = robots::makeBipedModel();
   std::mt19937 rng(kSeed);

@@ -5,7 +5,7 @@
 ///   forward, per body i (root to leaves):
 ///     λ(i)M_i, oM_i                                   (forwardKinematics)
 ///     J_i = oX_i S_i                                  (computeJointJacobians, World frame)
-///     oI_i = oX*_i I_i iX_o                           (CRBA, World-frame inertia)
+///     oI_i = oX*_i I_i iX_o                           (CRBA, World-frame inertia; a loop of its own)
 ///     v_i = iX_λ v_λ + S_i q̇_i,  a_i = iX_λ a_λ + v_i × S_i q̇_i   (computeBiasAccelerations: v̇ = 0)
 ///     a^g_i = a_i + iX_o [0; -g] = a_i + [0; oR_iᵀ (-g)]          (the RNEA's gravity-offset acceleration)
 ///     f_i = I_i a^g_i + v_i ×* I_i v_i                (RNEA at v̇ = 0)
@@ -32,13 +32,13 @@ void computeAllTerms(const Model<Tree>& model, Data<Tree>& data, const Vec<Tree:
       const std::size_t b = std::size_t(i);
       detail::fkPlacementOf<Tree, JT>(model, data, q, i);
       detail::jointJacobianColumnsOf<Tree, JT>(model, data, i);
-      detail::crbaWorldInertia(model, data, i);
       detail::velocityAccelerationStepOf<false, Tree, JT>(model, data, v, nullptr, i);
       Motion ag = data.a[b];
       ag.template tail<3>().noalias() += data.oMi[b].R.transpose() * minus_g;
       data.a_gf[b] = ag;
       data.f[b] = detail::bodyForce(model.inertia[b], data.v[b], ag);
     });
+  detail::crbaWorldInertias(model, data);
   for (int i = Tree::NB - 1; i >= 0; --i)
     visitJoint<Tree>(i, [&](auto J) { detail::rneaBackwardStepOf<Tree, typename decltype(J)::type>(model, data, data.nle, i); });
   detail::crbaBackwardPass(data);

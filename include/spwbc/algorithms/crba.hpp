@@ -5,9 +5,11 @@
 /// motion subspaces J_i = oX_i S_i and the inertias I^c_i expressed in the world frame, composite
 /// inertias are plain sums and every block is a product of small fixed-size matrices:
 ///   I^c_i = oI_i + Σ_children I^c_c;   F_i = I^c_i J_i;   H_ji = J_jᵀ F_i  for j ∈ ancestors(i) ∪ {i}.
-/// The forward pass (placements, Jacobians, oI_i) is unrolled over the bodies at compile time; the
-/// backward pass is one run-time loop over compile-time tables (crbaBackwardPass). Side results: data.oMi, data.liMi, data.J (the
-/// World-frame joint Jacobians, as computeJointJacobians) and data.Ycrb (world frame).
+/// The forward pass is the placement pass unrolled over the bodies at compile time, then two run-time
+/// loops over the bodies (the Jacobian columns, one copy per joint type; the World-frame inertias
+/// oI_i); the backward pass is one run-time loop over compile-time tables (crbaBackwardPass). Side
+/// results: data.oMi, data.liMi, data.J (the World-frame joint Jacobians, as computeJointJacobians)
+/// and data.Ycrb (world frame).
 /// Entries of DoFs on different branches are structural zeros: they are zero from Data's
 /// construction and never written.
 #include "spwbc/algorithms/jacobian.hpp"
@@ -15,10 +17,13 @@
 namespace spwbc {
 
 namespace detail {
-/// Forward step of the CRBA for body i: oI_i, the inertia in the World frame (needs data.oMi[i]).
+/// Forward step of the CRBA: oI_i, every body's inertia in the World frame (needs data.oMi), into
+/// data.Ycrb. One run-time loop with the transform inlined once (as one out-of-line call per body
+/// from the unrolled placement pass the CRBA measured 7 % slower: docs/benchmarks.md).
 template <class Tree>
-SPWBC_INLINE void crbaWorldInertia(const Model<Tree>& model, Data<Tree>& data, int i) {
-  model.inertia[std::size_t(i)].transformedTo(data.oMi[std::size_t(i)], data.Ycrb[std::size_t(i)]);
+SPWBC_INLINE void crbaWorldInertias(const Model<Tree>& model, Data<Tree>& data) {
+  for (int i = 0; i < Tree::NB; ++i)
+    model.inertia[std::size_t(i)].transformedToInline(data.oMi[std::size_t(i)], data.Ycrb[std::size_t(i)]);
 }
 /// A free-flyer root whose six DoFs move every body (a floating-base robot): the walk stops at them
 /// and their six rows of column c are one fixed-size product J_rootᵀ F_c (no per-DoF indexing).
@@ -69,12 +74,9 @@ inline void crbaBackwardPass(Data<Tree>& data) {
 /// H(q) in data.M (full symmetric).
 template <class Tree>
 const Mat<Tree::NV, Tree::NV>& crba(const Model<Tree>& model, Data<Tree>& data, const Vec<Tree::NQ>& q) {
-  staticFor<Tree::NB>([&](auto I) {
-    constexpr int i = I;
-    detail::fkPlacement<Tree, i>(model, data, q);
-    detail::jointJacobianColumns<Tree, i>(model, data);
-    detail::crbaWorldInertia(model, data, i);
-  });
+  staticFor<Tree::NB>([&](auto I) { detail::fkPlacement<Tree, I>(model, data, q); });
+  detail::jointJacobiansFromPlacements(model, data);
+  detail::crbaWorldInertias(model, data);
   detail::crbaBackwardPass(data);
   return data.M;
 }

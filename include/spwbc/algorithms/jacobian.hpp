@@ -20,24 +20,21 @@ SPWBC_INLINE void jointJacobianColumnsOf(const Model<Tree>& model, Data<Tree>& d
   if constexpr (J::NV > 0)
     worldMotionSubspace<J>(data.oMi[b], model.axis[b], data.J.template middleCols<J::NV>(Tree::idx_v[b]));
 }
-template <class Tree, int i>
-inline void jointJacobianColumns(const Model<Tree>& model, Data<Tree>& data) {
-  jointJacobianColumnsOf<Tree, typename Tree::template JointAt<i>>(model, data, i);
-}
-/// data.J from the placements already in data.oMi (computeJointJacobians without the FK pass).
+/// data.J from the placements already in data.oMi (computeJointJacobians without the FK pass): one
+/// run-time loop, one copy of the step per joint type (measured faster than the columns unrolled
+/// into the placement pass: docs/benchmarks.md).
 template <class Tree>
-void jointJacobiansFromPlacements(const Model<Tree>& model, Data<Tree>& data) {
-  staticFor<Tree::NB>([&](auto I) { jointJacobianColumns<Tree, I>(model, data); });
+inline void jointJacobiansFromPlacements(const Model<Tree>& model, Data<Tree>& data) {
+  for (int i = 0; i < Tree::NB; ++i)
+    visitJoint<Tree>(i, [&](auto J) { jointJacobianColumnsOf<Tree, typename decltype(J)::type>(model, data, i); });
 }
 }  // namespace detail
 
 /// data.J (World frame) at configuration q; also runs forwardKinematics(q).
 template <class Tree>
 void computeJointJacobians(const Model<Tree>& model, Data<Tree>& data, const Vec<Tree::NQ>& q) {
-  staticFor<Tree::NB>([&](auto I) {
-    detail::fkPlacement<Tree, I>(model, data, q);
-    detail::jointJacobianColumns<Tree, I>(model, data);
-  });
+  forwardKinematics(model, data, q);
+  detail::jointJacobiansFromPlacements(model, data);
 }
 
 /// Jacobian of the frame oMf = data.oMi[body] * placement, from data.J (call

@@ -99,14 +99,24 @@ SPWBC_INLINE void addJointAcceleration(const Vector3& axis, const Eigen::MatrixB
   else acc += J::motion(axis, qdd);
 }
 
-/// cols = oX_i S (6×NV): the World-frame Jacobian columns of the joint of a body at oMi.
+/// cols = oX_i S (6×NV): the World-frame Jacobian columns of the joint of a body at oMi. With
+/// oX_i = [R 0; [p]x R  R]: an axis-typed revolute joint gives [R e_k; p × R e_k], a ball joint
+/// (S = [1; 0]) [R; [p]x R], a free flyer (S = 1, v = [ω; v]) oX_i itself: three cross products,
+/// not the action of oX_i on S.
 template <class J, class Out>
 SPWBC_INLINE void worldMotionSubspace(const SE3& oMi, const Vector3& axis, const Eigen::MatrixBase<Out>& cols_) {
+  auto& cols = const_cast<Eigen::MatrixBase<Out>&>(cols_);
   if constexpr (AxisAlignedJoint<J>) {
-    auto& cols = const_cast<Eigen::MatrixBase<Out>&>(cols_);
     const Vector3 w = oMi.R.col(J::axis_index);
     cols.template block<3, 1>(0, 0) = w;
     cols.template block<3, 1>(3, 0) = oMi.p.cross(w);
+  } else if constexpr (J::kind == JointKind::Spherical || J::kind == JointKind::FreeFlyer) {
+    cols.template block<3, 3>(0, 0) = oMi.R;  // the angular DoFs (a free flyer's first three)
+    for (int j = 0; j < 3; ++j) cols.template block<3, 1>(3, j) = oMi.p.cross(oMi.R.col(j));
+    if constexpr (J::kind == JointKind::FreeFlyer) {  // its linear DoFs: [0; R]
+      cols.template block<3, 3>(0, 3).setZero();
+      cols.template block<3, 3>(3, 3) = oMi.R;
+    }
   } else if constexpr (J::NV > 0) {
     actMotionBlock(oMi, J::subspace(axis), cols_);
   }

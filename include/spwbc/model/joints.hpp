@@ -152,6 +152,28 @@ using JointRevoluteY = JointRevoluteAxis<1>;
 using JointRevoluteZ = JointRevoluteAxis<2>;
 
 namespace detail {
+/// R = rotation of the unit quaternion q / |q|, q = (x, y, z, w) = (v, w) of any norm, without
+/// forming q / |q|: R = 1 + s (w [v]x + [v]x²) with s = 2 / |q|² (for |q| = 1 the usual
+/// 1 + 2 w [v]x + 2 [v]x²; one division and no square root, whose latency sat on the forward
+/// kinematics' critical path: docs/benchmarks.md).
+template <class Q>
+SPWBC_INLINE void rotationOfQuaternion(const Eigen::MatrixBase<Q>& q4, Matrix3& R) {
+  const Scalar x = q4[0], y = q4[1], z = q4[2], w = q4[3];
+  const Scalar s = 2.0 / (x * x + y * y + z * z + w * w);
+  const Scalar tx = s * x, ty = s * y, tz = s * z;
+  const Scalar twx = tx * w, twy = ty * w, twz = tz * w;
+  const Scalar txx = tx * x, txy = ty * x, txz = tz * x;
+  const Scalar tyy = ty * y, tyz = tz * y, tzz = tz * z;
+  R(0, 0) = 1.0 - (tyy + tzz);
+  R(0, 1) = txy - twz;
+  R(0, 2) = txz + twy;
+  R(1, 0) = txy + twz;
+  R(1, 1) = 1.0 - (txx + tzz);
+  R(1, 2) = tyz - twx;
+  R(2, 0) = txz - twy;
+  R(2, 1) = tyz + twx;
+  R(2, 2) = 1.0 - (txx + tyy);
+}
 template <class Q>
 inline Quaternion quatFrom(const Eigen::MatrixBase<Q>& q4) {  // (x, y, z, w) storage
   return Quaternion(q4[3], q4[0], q4[1], q4[2]);
@@ -177,7 +199,7 @@ struct JointSpherical {
   /// Rotation matrix of the (normalised) quaternion q = (x, y, z, w).
   template <class Q>
   static void rotation(const Vector3&, const Eigen::MatrixBase<Q>& q, Matrix3& R) {
-    R = detail::quatFrom(q).normalized().toRotationMatrix();
+    detail::rotationOfQuaternion(q, R);
   }
   template <class V>
   static Motion motion(const Vector3&, const Eigen::MatrixBase<V>& qd) {
@@ -226,7 +248,10 @@ struct JointFreeFlyer {
 
   template <class Q>
   static SE3 transform(const Vector3&, const Eigen::MatrixBase<Q>& q) {
-    return SE3(detail::quatFrom(q.template tail<4>()).normalized().toRotationMatrix(), q.template head<3>());
+    SE3 M;
+    detail::rotationOfQuaternion(q.template tail<4>(), M.R);
+    M.p = q.template head<3>();
+    return M;
   }
   template <class V>
   static Motion motion(const Vector3&, const Eigen::MatrixBase<V>& qd) { return qd; }

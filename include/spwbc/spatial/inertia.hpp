@@ -64,10 +64,11 @@ struct Inertia {
   /// With h_r = R h: m' = m, h' = h_r + m p, I' = R I Rᵀ - ([p]x[h_r]x + [h_r]x[p]x + m [p]x²).
   /// Written with [a]x[b]x = b aᵀ - (a·b) 1 and u = h_r + m p / 2 as
   ///   I' = R I Rᵀ - (u pᵀ + p uᵀ) + 2 (p·u) 1,
-  /// with R I Rᵀ from its six distinct entries (I and I' symmetric). Out of line on purpose: the
-  /// CRBA calls it once per body, and one copy keeps the algorithm's code small (docs/benchmarks.md).
-  /// Writes r (which must not alias *this).
-  SPWBC_NOINLINE void transformedTo(const SE3& aMb, Inertia& r) const {
+  /// with R I Rᵀ from its six distinct entries (I and I' symmetric). Writes r (which must not alias
+  /// *this). Out of line, so that callers that are not hot keep one copy; the CRBA's loop over the
+  /// bodies inlines transformedToInline once (docs/benchmarks.md).
+  SPWBC_NOINLINE void transformedTo(const SE3& aMb, Inertia& r) const { transformedToInline(aMb, r); }
+  SPWBC_INLINE void transformedToInline(const SE3& aMb, Inertia& r) const {
     const Matrix3& R = aMb.R;
     const Vector3& p = aMb.p;
     const Vector3 hr = R * h;

@@ -48,6 +48,26 @@ void checkAxisJoint(std::mt19937& rng, WorstError& e) {
 }
 }  // namespace
 
+// The ball joint's and the free flyer's World-frame subspace columns (formed directly) against the
+// action of oX_i on S.
+TEST(JointAxis, BallAndFreeFlyerWorldSubspacesAreTheActionOnS) {
+  std::mt19937 rng(kSeed + 22);
+  WorstError e("worldMotionSubspace vs actMotionBlock(oMi, S)");
+  for (int k = 0; k < 200; ++k) {
+    const SE3 M(exp3(randomVector<3>(rng, 3.0)), randomVector<3>(rng, 2.0));
+    Mat<6, 3> cb, cb_ref;
+    detail::worldMotionSubspace<JointSpherical>(M, Vector3::UnitZ(), cb);
+    actMotionBlock(M, JointSpherical::subspace(Vector3::UnitZ()), cb_ref);
+    Mat<6, 6> cf, cf_ref;
+    detail::worldMotionSubspace<JointFreeFlyer>(M, Vector3::UnitZ(), cf);
+    actMotionBlock(M, JointFreeFlyer::subspace(Vector3::UnitZ()), cf_ref);
+    e.add((cb - cb_ref).cwiseAbs().maxCoeff());
+    e.add((cf - cf_ref).cwiseAbs().maxCoeff());
+  }
+  // Measured 2026-12-22: 0 (the same products; the action multiplies by S's ones and zeros).
+  EXPECT_LE(e.value(), 1e-15);
+}
+
 TEST(JointAxis, MatchesRodriguesAndTheRunTimeAxisJoint) {
   std::mt19937 rng(kSeed + 21);
   WorstError e("JointRevoluteX/Y/Z and kernels vs exp3 / JointRevolute / SE3");

@@ -94,9 +94,19 @@ TEST(Model, BallAndFreeFlyerRotationIsThatOfTheNormalisedQuaternion) {
     e_orth.add((R.transpose() * R - Matrix3::Identity()).cwiseAbs().maxCoeff());
   }
   // Measured 2026-12-22: 8.9e-16 against Eigen (a few ulps: the normalisation is rounded
-  // differently), RᵀR - 1 1.3e-15; bounds ~5x.
+  // differently), RᵀR - 1 1.3e-15; bounds ~4-6x.
   EXPECT_LE(e_R.value(), 5e-15);
   EXPECT_LE(e_orth.value(), 5e-15);
+  // q = 0 and |q| below 1.5e-154: the identity, as Eigen's normalized() (which leaves 0 as it is)
+  // then toRotationMatrix gives for 0; never NaN.
+  for (const Scalar scale : {0.0, 1e-160, 1e-200}) {
+    Matrix3 R;
+    JointSpherical::rotation(Vector3::UnitZ(), Vector4(0.3, -0.5, 0.1, 0.8) * scale, R);
+    EXPECT_EQ(R, Matrix3::Identity()) << scale;
+  }
+  Matrix3 R;
+  JointSpherical::rotation(Vector3::UnitZ(), Vector4(0.3, -0.5, 0.1, 0.8) * 1e-150, R);
+  EXPECT_LE((R - Quaternion(0.8, 0.3, -0.5, 0.1).normalized().toRotationMatrix()).cwiseAbs().maxCoeff(), 5e-15);
 }
 
 TEST(Model, IntegrateDifferenceRoundTrip) {

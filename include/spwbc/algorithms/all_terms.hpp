@@ -1,7 +1,8 @@
 #pragma once
 /// @file all_terms.hpp
 /// Everything a whole-body-control tick reads from the tree at one state (q, v), from one forward
-/// and one backward sweep (in the spirit of Pinocchio's computeAllTerms):
+/// sweep (with the World-frame inertias in a loop of their own) and one backward sweep (in the
+/// spirit of Pinocchio's computeAllTerms):
 ///   forward, per body i (root to leaves):
 ///     λ(i)M_i, oM_i                                   (forwardKinematics)
 ///     J_i = oX_i S_i                                  (computeJointJacobians, World frame)
@@ -21,7 +22,7 @@
 namespace spwbc {
 
 /// Placements, World joint Jacobians, body velocities, bias accelerations, C + g (data.nle) and
-/// H (data.M) at (q, v) in one forward and one backward pass.
+/// H (data.M) at (q, v) in one forward pass (and the inertia loop) and one backward pass.
 template <class Tree>
 void computeAllTerms(const Model<Tree>& model, Data<Tree>& data, const Vec<Tree::NQ>& q, const Vec<Tree::NV>& v) {
   const Vector3 minus_g = -model.gravity;

@@ -19,7 +19,7 @@ namespace spwbc {
 namespace detail {
 /// Forward step of the CRBA: oI_i, every body's inertia in the World frame (needs data.oMi), into
 /// data.Ycrb. One run-time loop with the transform inlined once (as one out-of-line call per body
-/// from the unrolled placement pass the CRBA measured 7 % slower: docs/benchmarks.md).
+/// from the unrolled placement pass the CRBA measured 1.30 vs 1.27 µs: docs/benchmarks.md).
 template <class Tree>
 SPWBC_INLINE void crbaWorldInertias(const Model<Tree>& model, Data<Tree>& data) {
   for (int i = 0; i < Tree::NB; ++i)

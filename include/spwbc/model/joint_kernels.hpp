@@ -10,7 +10,8 @@
 /// common case, tested once per body and step: `plain`), M_J(q) is a rotation by (c, s) in the
 /// plane (a, b) = (Axis+1, Axis+2) mod 3, so Rᵀ u = [u_Axis; c u_a + s u_b; c u_b - s u_a] (in
 /// those slots) costs 4 products instead of 9, and S q̇ = q̇ e_Axis makes v × S q̇ two products per
-/// 3-vector. Every other joint, or a rotated placement, uses the general SE3 actions.
+/// 3-vector. Every other joint, or a rotated placement, uses the general SE3 actions (except in
+/// worldMotionSubspace, which forms a ball joint's and a free flyer's columns directly).
 #include "spwbc/model/joints.hpp"
 
 namespace spwbc::detail {
@@ -118,7 +119,7 @@ SPWBC_INLINE void worldMotionSubspace(const SE3& oMi, const Vector3& axis, const
       cols.template block<3, 3>(3, 3) = oMi.R;
     }
   } else if constexpr (J::NV > 0) {
-    actMotionBlock(oMi, J::subspace(axis), cols_);
+    actMotionBlock(oMi, J::subspace(axis), cols);
   }
 }
 

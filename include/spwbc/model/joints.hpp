@@ -18,6 +18,7 @@
 ///                   docs/conventions.md.
 ///   JointFixed:     nq = nv = 0.
 #include <concepts>
+#include <limits>
 
 #include "spwbc/spatial.hpp"
 
@@ -152,14 +153,17 @@ using JointRevoluteY = JointRevoluteAxis<1>;
 using JointRevoluteZ = JointRevoluteAxis<2>;
 
 namespace detail {
-/// R = rotation of the unit quaternion q / |q|, q = (x, y, z, w) = (v, w) of any norm, without
-/// forming q / |q|: R = 1 + s (w [v]x + [v]x²) with s = 2 / |q|² (for |q| = 1 the usual
+/// R = rotation of the unit quaternion q / |q|, q = (x, y, z, w) = (v, w) of any non-zero norm,
+/// without forming q / |q|: R = 1 + s (w [v]x + [v]x²) with s = 2 / |q|² (for |q| = 1 the usual
 /// 1 + 2 w [v]x + 2 [v]x²; one division and no square root, whose latency sat on the forward
-/// kinematics' critical path: docs/benchmarks.md).
+/// kinematics' critical path: docs/benchmarks.md). q = 0 gives the identity, as normalising q
+/// first did, and so does |q| < 1.5e-154 (|q|² below the smallest normal double, where 2 / |q|²
+/// would overflow).
 template <class Q>
 SPWBC_INLINE void rotationOfQuaternion(const Eigen::MatrixBase<Q>& q4, Matrix3& R) {
   const Scalar x = q4[0], y = q4[1], z = q4[2], w = q4[3];
-  const Scalar s = 2.0 / (x * x + y * y + z * z + w * w);
+  const Scalar n2 = x * x + y * y + z * z + w * w;
+  const Scalar s = n2 >= std::numeric_limits<Scalar>::min() ? 2.0 / n2 : 0.0;
   const Scalar tx = s * x, ty = s * y, tz = s * z;
   const Scalar twx = tx * w, twy = ty * w, twz = tz * w;
   const Scalar txx = tx * x, txy = ty * x, txz = tz * x;

@@ -91,8 +91,9 @@ struct Options {
   Scalar walk_speed = -1;  // < 0: the speed profile walk → fast walk → run → stand (Table II)
   Scalar yaw_rate = 0;     // [rad/s] commanded with a fixed --walk-speed
   Scalar swing_gains[4] = {400, 40, 200, 30};  // kp_lin, kd_lin, kp_ang, kd_ang of the swing-foot task
-  Scalar walk_height_offset = -0.03;  // [m] CoM height command relative to the start pose (docs/locomotion.md)
+  Scalar walk_height_offset = -0.04;  // [m] CoM height command relative to the start pose (docs/locomotion.md)
   Scalar wrench_weight = -1;      // weight of the contact-wrench task (< 0: the task's default)
+  Scalar run_velocity_integral = 1.0;  // --walk: P3's gain in the run [1/s] (0: off)
   Scalar run_wrench_weight = 0.2;  // --walk: that weight while the gait has flight phases (< 0: as in the other gaits)
   Scalar loop_force_weight = -1;  // weight of the loop-force minimisation (< 0: the task's default)
   Scalar lift_height = 0.042;     // [m] swing apex (h of S2; the library's default is 0.08; docs/locomotion.md)
@@ -316,6 +317,7 @@ bool parse(int argc, char** argv, Options& o) {
       if (std::sscanf(next("PERIOD,STANCE"), "%lf,%lf", &o.walk_timing[0], &o.walk_timing[1]) != 2) return false;
     }
     else if (a == "--wrench-weight") o.wrench_weight = std::atof(next("weight"));
+    else if (a == "--run-velocity-integral") o.run_velocity_integral = std::atof(next("gain"));
     else if (a == "--run-wrench-weight") o.run_wrench_weight = std::atof(next("weight"));
     else if (a == "--loop-force-weight") o.loop_force_weight = std::atof(next("weight"));
     else if (a == "--body-gains") {
@@ -327,7 +329,7 @@ bool parse(int argc, char** argv, Options& o) {
       std::puts("biped_sim [--robot biped|humanoid] [--controller rd|fd|dmc] [--duration S] [--out DIR] [--no-disturbances] [--quick]\n"
                 "          [--ground-truth] [--check-estimate] [--ground-prior SIGMA] [--roll-gate W] [--world-reference] [--record FILE]\n"
                 "          [--walk] [--walk-speed V] [--yaw-rate W] [--lift-height H] [--walk-timing T,TST] [--walk-height DZ]\n"
-                "          [--swing-gains KP_LIN,KD_LIN,KP_ANG,KD_ANG] [--wrench-weight W] [--run-wrench-weight W] [--loop-force-weight W]\n"
+                "          [--swing-gains KP_LIN,KD_LIN,KP_ANG,KD_ANG] [--wrench-weight W] [--run-wrench-weight W] [--run-velocity-integral K] [--loop-force-weight W]\n"
                 "          [--contact-height H] [--compute-delay F] [--mpc-latency TICKS] [--constant-height] [--swing-pd KP,KD] [--hqp-active-set]\n"
                 "          [--drop-height M] [--body-gains KP_LIN,KD_LIN,KP_ANG,KD_ANG] [--floor-friction MU]\n"
                 "          [--render DIR] [--render-fps F]");
@@ -492,6 +494,7 @@ int run(const Options& opt) {
     lcmd.height = c0.z() - ground + opt.walk_height_offset;
     planner.swing_settings.lift_height = opt.lift_height;
     planner.settings.flight_height_reference = !opt.constant_height;
+    planner.settings.velocity_integral_gain[std::size_t(locomotion::GaitType::Run)] = opt.run_velocity_integral;
     if (opt.walk_timing[0] > 0) planner.schedule.settings.walk = {opt.walk_timing[0], opt.walk_timing[1]};
     if (opt.mpc_latency > 0) {
       planner.settings.external_mpc = true;

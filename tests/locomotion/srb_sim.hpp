@@ -73,6 +73,7 @@ struct SrbClosedLoop {
   Vector3 stance[2];
   int fallbacks = 0;
   locomotion::PlannerStatus last;
+  Vector3 external_force = Vector3::Zero();  ///< applied at the CoM besides the feet (world) [N]
 
   /// Standing start of a 60 kg SRB, CoM at 0.85 m over soles at (0.03, +-0.1, 0).
   void start() {
@@ -84,6 +85,7 @@ struct SrbClosedLoop {
     stance[0] = Vector3(0.03, 0.1, 0);
     stance[1] = Vector3(0.03, -0.1, 0);
     fallbacks = 0;
+    external_force.setZero();
     measure();
     planner.reset(m);
   }
@@ -110,6 +112,7 @@ struct SrbClosedLoop {
       con.u[std::size_t(s)] = refs.wrench[s];
     }
     srbStep(planner.mpc.model, x, con, dt);
+    x.v += dt / planner.mpc.model.mass * external_force;  // a force the planner does not model
     measure();
   }
 };

@@ -66,6 +66,62 @@ TEST(Planner, FollowsSpeedThroughWalkFastWalkRunAndStops) {
   EXPECT_EQ(l.planner.schedule.phase(), ContactPhase::DS);
 }
 
+// P3 against a steady-state deficit: a 40 N backward force on the CoM that the planner does not
+// model (as the WBC does not realise the rigid body's forward force exactly) keeps the run below
+// its 1.6 m/s command; the run's integral correction brings it to the command. The correction is
+// zero while the ramp has not reached its target, bounded by its limit, untouched in the gaits
+// whose gain is zero, and decays to nothing after the stop.
+TEST(Planner, VelocityIntegralRemovesASteadyStateDeficit) {
+  Scalar vmean[2] = {0, 0};
+  for (int with = 0; with < 2; ++with) {
+    Loop& l = loop();
+    l.start();
+    l.external_force = Vector3(-40, 0, 0);
+    auto& st = l.planner.settings;
+    st.velocity_integral_gain = {0.0, 0.0, 0.0, with ? 0.5 : 0.0};
+    LocomotionCommand cmd;
+    cmd.height = 0.85;
+    cmd.velocity = Vector3(1.6, 0, 0);
+    Scalar vsum = 0, worst_norm = 0;
+    int vn = 0;
+    bool integrated_while_ramping = false;
+    const int n = 12000;
+    for (int i = 0; i < n; ++i) {
+      const bool ramping = (l.planner.filteredVelocity() - Vector3(1.6, 0, 0)).norm() > 1e-3 &&
+                           l.planner.velocityCorrection(GaitType::Run).norm() == 0.0;
+      l.tick(cmd);
+      if (ramping && l.planner.velocityCorrection(GaitType::Run).norm() != 0.0 &&
+          (l.planner.filteredVelocity().head<2>() - Vec<2>(1.6, 0)).norm() > 2e-3)
+        integrated_while_ramping = true;
+      worst_norm = std::max(worst_norm, l.planner.velocityCorrection(GaitType::Run).norm());
+      for (const GaitType g : {GaitType::Stand, GaitType::Walk, GaitType::FastWalk})
+        ASSERT_EQ(l.planner.velocityCorrection(g).norm(), 0.0);
+      if (i >= n - 4000) {
+        vsum += l.x.v.x();
+        ++vn;
+      }
+    }
+    vmean[with] = vsum / vn;
+    EXPECT_EQ(l.planner.schedule.gait(), GaitType::Run);
+    EXPECT_FALSE(integrated_while_ramping);
+    EXPECT_LE(worst_norm, st.velocity_integral_limit + 1e-12);
+    std::printf("[ measured ] gain %.1f: mean v_x over the last 4 s %.4f m/s (command 1.6), correction (%.4f, %.4f) m/s, "
+                "fallbacks %d\n", st.velocity_integral_gain[3], vmean[with], l.planner.velocityCorrection(GaitType::Run).x(),
+                l.planner.velocityCorrection(GaitType::Run).y(), l.fallbacks);
+    EXPECT_EQ(l.fallbacks, 0);
+    if (with) {
+      l.external_force.setZero();
+      cmd.velocity.setZero();  // the stop: the correction decays while the command ramps down
+      for (int i = 0; i < 8000; ++i) l.tick(cmd);
+      EXPECT_EQ(l.planner.schedule.gait(), GaitType::Stand);
+      EXPECT_LT(l.planner.velocityCorrection(GaitType::Run).norm(), 1e-4);
+    }
+  }
+  loop().planner.settings.velocity_integral_gain = {0.0, 0.0, 0.0, 0.0};  // the loop is shared
+  EXPECT_LT(vmean[0], 1.6 - 0.05);  // without P3 the force costs the run speed
+  EXPECT_NEAR(vmean[1], 1.6, 0.01);  // with it the command is met
+}
+
 // Stopping while the measured CoM sways sideways at the gait frequency, as stepping in place makes
 // it (±0.1-0.18 m/s in the biped's MuJoCo runs): the Stand decision reads the low-passed CoM
 // velocity, so the sway alone does not keep the robot stepping. The sway is a ±0.15 m/s square wave
@@ -107,6 +163,7 @@ TEST(NoMalloc, PlannerTickWithMpcScheduleAndSwing) {
   LocomotionCommand cmd;
   cmd.velocity = Vector3(0.5, 0, 0);
   cmd.yaw_rate = 0.2;
+  l.planner.settings.velocity_integral_gain = {0.0, 0.3, 0.3, 0.3};  // P3 in the tick too
   for (int i = 0; i < 500; ++i) l.tick(cmd);  // warm up into walking
   long allocations = -1;
   int solves = 0;
@@ -119,6 +176,7 @@ TEST(NoMalloc, PlannerTickWithMpcScheduleAndSwing) {
     }
     allocations = guard.allocations();
   }
+  l.planner.settings.velocity_integral_gain = {0.0, 0.0, 0.0, 0.0};
   EXPECT_EQ(allocations, 0);
   EXPECT_GT(solves, 100);
   EXPECT_TRUE(l.refs.body.p.allFinite());

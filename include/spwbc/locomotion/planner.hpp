@@ -13,6 +13,11 @@
 /// gait's timeline instead of a constant height (P2, flightHeightReference): ballistic in flight,
 /// a half-cosine reversal of the vertical velocity in stance, so that the reference's mean vertical
 /// force over a stride is the weight and the MPC does not fight the flight it is told to make.
+/// P3 (PlannerSettings::velocity_integral_gain, per gait, off by default): the ramp's target is
+/// the command plus a correction that integrates the error between the command and the measured
+/// CoM velocity while the ramp has reached its target, bounded in norm and decaying
+/// while it does not integrate: a gait that settles below its command (the WBC does not realise
+/// the rigid-body plan exactly) is brought to it.
 ///
 /// MPC off the control thread (PlannerSettings::external_mpc): update() then never solves. When a
 /// solve is due it posts the MPC problem (takeMpcRequest: the input and the tick it was measured
@@ -29,6 +34,8 @@
 #include "spwbc/locomotion/swing.hpp"
 #include "spwbc/locomotion/wbc_interface.hpp"
 
+#include <array>
+#include <cmath>
 #include <numbers>
 
 namespace spwbc::locomotion {
@@ -103,6 +110,16 @@ struct PlannerSettings {
   /// P2: in a gait with flight phases the reference height follows the flights (false: the
   /// constant commanded height of P1 in every gait).
   bool flight_height_reference = true;
+  /// P3: integral action on the horizontal velocity error, per gait (index GaitType; 0 = off)
+  /// [1/s]. The WBC does not realise the SRB's plan exactly (the legs' own momentum), so a gait
+  /// can settle below its command (without it the reference biped runs at 1.42 m/s of 1.6); the
+  /// correction removes that steady-state error. It integrates the command's error only while the ramp has reached its
+  /// target.
+  std::array<Scalar, 4> velocity_integral_gain{0.0, 0.0, 0.0, 0.0};
+  Scalar velocity_integral_limit = 0.3;  ///< bound on the correction's norm [m/s]
+  /// Time constant [s] with which a correction decays while it does not integrate (the command
+  /// ramps, or another gait runs).
+  Scalar velocity_integral_decay = 0.5;
 };
 
 /// Status of one planner tick.
@@ -130,6 +147,7 @@ class LocomotionPlanner {
     schedule.reset(GaitType::Stand);
     meas_ = m;
     v_f_.setZero();
+    for (auto& c : v_i_) c.setZero();
     w_f_ = 0.0;
     com_vel_f_.setZero();
     tick_ = 0;
@@ -175,8 +193,10 @@ class LocomotionPlanner {
     status_.input_valid = measurementFinite(m);
     if (status_.input_valid) meas_ = m;
     const Scalar h = dt > 0.0 && std::isfinite(dt) ? dt : 0.0;
-    // command ramp
+    // command ramp towards the command plus the current gait's integral correction (P3)
     Vector3 vc = cmd.velocity.allFinite() ? Vector3(cmd.velocity.x(), cmd.velocity.y(), 0.0) : Vector3::Zero();
+    updateVelocityIntegral(h, vc);
+    vc.template head<2>() += v_i_[std::size_t(schedule.gait())];
     const Vector3 dv = vc - v_f_;
     const Scalar dvn = dv.norm(), dvmax = settings.max_accel * h;
     v_f_ += dvn > dvmax ? Vector3(dv * (dvmax / dvn)) : dv;
@@ -268,11 +288,32 @@ class LocomotionPlanner {
   const SwingTrajectory& swing(int side) const { return swing_[std::size_t(side != 0)]; }
   /// Ramped velocity command (body-yaw axes) and yaw rate the reference follows.
   const Vector3& filteredVelocity() const { return v_f_; }
+  /// P3's velocity correction of gait g (body-yaw axes, x and y).
+  const Vec<2>& velocityCorrection(GaitType g) const { return v_i_[std::size_t(g)]; }
 
  private:
   static bool measurementFinite(const LocomotionMeasurement& m) {
     return m.R.allFinite() && m.p.allFinite() && m.omega.allFinite() && m.pdot.allFinite() && m.sole[0].allFinite() &&
            m.sole[1].allFinite() && std::isfinite(m.sole_yaw[0]) && std::isfinite(m.sole_yaw[1]);
+  }
+  // P3: the current gait's correction integrates the error between the command and the CoM
+  // velocity of the MPC's state (from the measured body; body-yaw axes) while the ramp has reached its target (command + correction);
+  // every other correction decays
+  void updateVelocityIntegral(Scalar h, const Vector3& vc) {
+    const auto g = std::size_t(schedule.gait());
+    const Scalar k = settings.velocity_integral_gain[g];
+    const Scalar tc = settings.velocity_integral_decay;
+    const Scalar decay = tc > 0.0 ? std::exp(-h / tc) : 0.0;
+    const Vec<2> target = vc.template head<2>() + v_i_[g];
+    const bool steady = (v_f_.template head<2>() - target).norm() < 1e-3;
+    for (std::size_t i = 0; i < v_i_.size(); ++i)
+      if (i != g || !(k > 0.0 && steady)) v_i_[i] *= decay;
+    if (k > 0.0 && steady) {
+      const Vector3 v = rotZ(yaw()).transpose() * comVelocity();
+      v_i_[g] += h * k * (vc.template head<2>() - v.template head<2>());  // the command's error, not the ramp's
+      const Scalar n = v_i_[g].norm(), lim = settings.velocity_integral_limit;
+      if (!(n <= lim)) v_i_[g] *= lim > 0.0 && n > 0.0 && std::isfinite(n) ? lim / n : 0.0;
+    }
   }
   Vector3 com() const { return meas_.p + meas_.R * mpc.model.com_in_body; }
   Vector3 comVelocity() const { return meas_.pdot + meas_.omega.cross(meas_.R * mpc.model.com_in_body); }
@@ -344,6 +385,8 @@ class LocomotionPlanner {
   std::array<SwingTrajectory, 2> swing_{};
   std::array<bool, 2> was_contact_{{true, true}};
   Vector3 v_f_ = Vector3::Zero();
+  /// P3's corrections per gait, body-yaw axes
+  std::array<Vec<2>, 4> v_i_{Vec<2>::Zero(), Vec<2>::Zero(), Vec<2>::Zero(), Vec<2>::Zero()};
   Vec<2> com_vel_f_ = Vec<2>::Zero();  ///< low-passed horizontal CoM velocity (the Stand decision)
   Scalar w_f_ = 0.0, height_ = 0.85, tau_ = 0.0;
   long tick_ = 0;

@@ -54,9 +54,16 @@ if(SPWBC_BUILD_TESTS)
     add_test(NAME biped_walk_quick_${_ctrl} COMMAND biped_sim --walk --quick --check-estimate --controller ${_ctrl})
     set_tests_properties(biped_walk_quick_${_ctrl} PROPERTIES LABELS mujoco TIMEOUT 300)
     # The whole locomotion profile (walk → fast walk → run with flight phases → stop, 21 s) on the
-    # estimator: exit code 0 = stayed up and each segment's mean speed within 30 % (7-15 s each).
-    add_test(NAME biped_walk_profile_${_ctrl} COMMAND biped_sim --walk --controller ${_ctrl})
+    # estimator: exit code 0 = stayed up and each segment's mean speed within 10 % of its command
+    # (measured: the fast walk 7 % below, the run within 0.5 %; without the planner's velocity
+    # integral the run is 11 % below) (7-15 s each).
+    add_test(NAME biped_walk_profile_${_ctrl} COMMAND biped_sim --walk --speed-tolerance 0.1 --controller ${_ctrl})
     set_tests_properties(biped_walk_profile_${_ctrl} PROPERTIES LABELS mujoco TIMEOUT 600)
+    # Walking while turning: 0.5 m/s at 0.3 rad/s for 6 s on the estimator; exit code 0 = stayed
+    # up and the mean forward speed within 10 % of the command.
+    add_test(NAME biped_walk_turn_${_ctrl} COMMAND biped_sim --walk-speed 0.5 --yaw-rate 0.3 --duration 6
+                                                   --speed-tolerance 0.1 --controller ${_ctrl})
+    set_tests_properties(biped_walk_turn_${_ctrl} PROPERTIES LABELS mujoco TIMEOUT 300)
     # The soak (docs/reliability.md): 15 simulated minutes of standing after the Fig. 7 pushes and
     # the 20 drops, on the state estimator; exit code 0 = stayed up. Several minutes of CPU each, so
     # a local check outside CI: ctest --test-dir build -C soak -L soak

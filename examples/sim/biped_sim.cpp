@@ -93,6 +93,7 @@ struct Options {
   Scalar swing_gains[4] = {400, 40, 200, 30};  // kp_lin, kd_lin, kp_ang, kd_ang of the swing-foot task
   Scalar walk_height_offset = -0.04;  // [m] CoM height command relative to the start pose (docs/locomotion.md)
   Scalar wrench_weight = -1;      // weight of the contact-wrench task (< 0: the task's default)
+  Scalar speed_tolerance = 0.3;  // --walk: a segment's mean speed within this fraction of its command (exit code 3)
   Scalar run_velocity_integral = 1.0;  // --walk: P3's gain in the run [1/s] (0: off)
   Scalar run_wrench_weight = 0.2;  // --walk: that weight while the gait has flight phases (< 0: as in the other gaits)
   Scalar loop_force_weight = -1;  // weight of the loop-force minimisation (< 0: the task's default)
@@ -317,6 +318,7 @@ bool parse(int argc, char** argv, Options& o) {
       if (std::sscanf(next("PERIOD,STANCE"), "%lf,%lf", &o.walk_timing[0], &o.walk_timing[1]) != 2) return false;
     }
     else if (a == "--wrench-weight") o.wrench_weight = std::atof(next("weight"));
+    else if (a == "--speed-tolerance") o.speed_tolerance = std::atof(next("fraction"));
     else if (a == "--run-velocity-integral") o.run_velocity_integral = std::atof(next("gain"));
     else if (a == "--run-wrench-weight") o.run_wrench_weight = std::atof(next("weight"));
     else if (a == "--loop-force-weight") o.loop_force_weight = std::atof(next("weight"));
@@ -330,6 +332,7 @@ bool parse(int argc, char** argv, Options& o) {
                 "          [--ground-truth] [--check-estimate] [--ground-prior SIGMA] [--roll-gate W] [--world-reference] [--record FILE]\n"
                 "          [--walk] [--walk-speed V] [--yaw-rate W] [--lift-height H] [--walk-timing T,TST] [--walk-height DZ]\n"
                 "          [--swing-gains KP_LIN,KD_LIN,KP_ANG,KD_ANG] [--wrench-weight W] [--run-wrench-weight W] [--run-velocity-integral K] [--loop-force-weight W]\n"
+                "          [--speed-tolerance F]\n"
                 "          [--contact-height H] [--compute-delay F] [--mpc-latency TICKS] [--constant-height] [--swing-pd KP,KD] [--hqp-active-set]\n"
                 "          [--drop-height M] [--body-gains KP_LIN,KD_LIN,KP_ANG,KD_ANG] [--floor-friction MU]\n"
                 "          [--render DIR] [--render-fps F]");
@@ -1023,13 +1026,13 @@ int run(const Options& opt) {
                   i == 0 ? 0.0 : segments[i - 1].t_end, segments[i].t_end, segments[i].speed,
                   seg_speed_n[i] ? seg_speed_sum[i] / Scalar(seg_speed_n[i]) : 0.0);
   }
-  // --walk: the mean forward speed of each segment's second half within 30 % of its command (0.1
-  // m/s of standing still); exit code 3 otherwise.
+  // --walk: the mean forward speed of each segment's second half within --speed-tolerance (30 %)
+  // of its command (0.1 m/s of standing still); exit code 3 otherwise.
   bool speed_ok = true;
   for (std::size_t i = 0; opt.walk && !fell && i < segments.size(); ++i) {
     if (seg_speed_n[i] == 0) continue;
     const Scalar v_mean = seg_speed_sum[i] / Scalar(seg_speed_n[i]), c = segments[i].speed;
-    if (std::abs(v_mean - c) > std::max(0.3 * c, Scalar(0.1))) speed_ok = false;
+    if (std::abs(v_mean - c) > std::max(opt.speed_tolerance * c, Scalar(0.1))) speed_ok = false;
   }
   // --check-estimate: the estimator's errors against MuJoCo's free joint over the run within the
   // aims of docs/estimation.md (velocity RMSE 0.05 m/s, tilt RMSE 0.5 deg, height RMSE 1 cm) and its
@@ -1044,7 +1047,9 @@ int run(const Options& opt) {
                 "x-y drift <= 50 mm, |yaw drift| <= 1 deg, no estimator failure)\n",
                 estimate_ok ? "passed" : "FAILED");
   }
-  if (!speed_ok) std::printf("speed tracking         FAILED: a segment's mean speed is off its command by more than 30 %% (0.1 m/s standing)\n");
+  if (!speed_ok)
+    std::printf("speed tracking         FAILED: a segment's mean speed is off its command by more than %.0f %% (0.1 m/s standing)\n",
+                100 * opt.speed_tolerance);
   for (EventKind kind : {EventKind::Sagittal, EventKind::Coronal, EventKind::Drop}) {
     int n = 0;
     Scalar sp = 0, mp = 0, sv = 0, mv = 0, my = 0, J = 0;

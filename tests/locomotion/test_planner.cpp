@@ -68,23 +68,28 @@ TEST(Planner, FollowsSpeedThroughWalkFastWalkRunAndStops) {
 
 // P3 against a steady-state deficit: a 40 N backward force on the CoM that the planner does not
 // model (as the WBC does not realise the rigid body's forward force exactly) keeps the run below
-// its 1.6 m/s command; the run's integral correction brings it to the command. The correction is
-// zero while the ramp has not reached its target, bounded by its limit, untouched in the gaits
-// whose gain is zero, and decays to nothing after the stop.
+// its 1.6 m/s command; the run's integral correction brings it to the command. The robot runs
+// along a heading of 1 rad, so that a correction in world axes instead of body-yaw axes would
+// miss. The correction is zero while the ramp has not reached its target, bounded by its limit
+// (a third pass with the bound at 0.1 m/s holds it there, short of the command), untouched in the
+// gaits whose gain is zero, and decays to nothing after the stop.
 TEST(Planner, VelocityIntegralRemovesASteadyStateDeficit) {
-  Scalar vmean[2] = {0, 0};
-  for (int with = 0; with < 2; ++with) {
+  constexpr Scalar kYaw = 1.0;
+  const Vector3 heading(std::cos(kYaw), std::sin(kYaw), 0);
+  Scalar vmean[3] = {0, 0, 0}, last_norm[3] = {0, 0, 0};
+  for (int pass = 0; pass < 3; ++pass) {
     Loop& l = loop();
-    l.start();
-    l.external_force = Vector3(-40, 0, 0);
+    l.start(kYaw);
+    l.external_force = -40.0 * heading;
     auto& st = l.planner.settings;
-    st.velocity_integral_gain = {0.0, 0.0, 0.0, with ? 0.5 : 0.0};
+    st.velocity_integral_gain = {0.0, 0.0, 0.0, pass > 0 ? 0.5 : 0.0};
+    st.velocity_integral_limit = pass == 2 ? 0.1 : 0.3;
     LocomotionCommand cmd;
     cmd.height = 0.85;
     cmd.velocity = Vector3(1.6, 0, 0);
     Scalar vsum = 0, worst_norm = 0;
     int vn = 0;
-    bool integrated_while_ramping = false;
+    bool integrated_while_ramping = false, other_gaits_touched = false;
     const int n = 12000;
     for (int i = 0; i < n; ++i) {
       const bool ramping = (l.planner.filteredVelocity() - Vector3(1.6, 0, 0)).norm() > 1e-3 &&
@@ -95,31 +100,68 @@ TEST(Planner, VelocityIntegralRemovesASteadyStateDeficit) {
         integrated_while_ramping = true;
       worst_norm = std::max(worst_norm, l.planner.velocityCorrection(GaitType::Run).norm());
       for (const GaitType g : {GaitType::Stand, GaitType::Walk, GaitType::FastWalk})
-        ASSERT_EQ(l.planner.velocityCorrection(g).norm(), 0.0);
+        other_gaits_touched = other_gaits_touched || l.planner.velocityCorrection(g).norm() != 0.0;
       if (i >= n - 4000) {
-        vsum += l.x.v.x();
+        vsum += l.x.v.dot(heading);
         ++vn;
       }
     }
-    vmean[with] = vsum / vn;
+    vmean[pass] = vsum / vn;
+    last_norm[pass] = l.planner.velocityCorrection(GaitType::Run).norm();
     EXPECT_EQ(l.planner.schedule.gait(), GaitType::Run);
     EXPECT_FALSE(integrated_while_ramping);
+    EXPECT_FALSE(other_gaits_touched);
     EXPECT_LE(worst_norm, st.velocity_integral_limit + 1e-12);
-    std::printf("[ measured ] gain %.1f: mean v_x over the last 4 s %.4f m/s (command 1.6), correction (%.4f, %.4f) m/s, "
-                "fallbacks %d\n", st.velocity_integral_gain[3], vmean[with], l.planner.velocityCorrection(GaitType::Run).x(),
-                l.planner.velocityCorrection(GaitType::Run).y(), l.fallbacks);
+    std::printf("[ measured ] gain %.1f, bound %.1f: mean speed along the heading over the last 4 s %.4f m/s (command 1.6), "
+                "correction (%.4f, %.4f) m/s, fallbacks %d\n", st.velocity_integral_gain[3], st.velocity_integral_limit,
+                vmean[pass], l.planner.velocityCorrection(GaitType::Run).x(), l.planner.velocityCorrection(GaitType::Run).y(),
+                l.fallbacks);
     EXPECT_EQ(l.fallbacks, 0);
-    if (with) {
+    if (pass == 1) {
       l.external_force.setZero();
       cmd.velocity.setZero();  // the stop: the correction decays while the command ramps down
       for (int i = 0; i < 8000; ++i) l.tick(cmd);
       EXPECT_EQ(l.planner.schedule.gait(), GaitType::Stand);
       EXPECT_LT(l.planner.velocityCorrection(GaitType::Run).norm(), 1e-4);
     }
+    st.velocity_integral_limit = 0.3;
   }
-  loop().planner.settings.velocity_integral_gain = {0.0, 0.0, 0.0, 0.0};  // the loop is shared
   EXPECT_LT(vmean[0], 1.6 - 0.05);  // without P3 the force costs the run speed
   EXPECT_NEAR(vmean[1], 1.6, 0.01);  // with it the command is met
+  EXPECT_NEAR(last_norm[2], 0.1, 1e-12);  // held at the bound,
+  EXPECT_LT(vmean[2], vmean[1] - 0.05);   // short of the command
+  EXPECT_GT(vmean[2], vmean[0] + 0.05);
+}
+
+// The gait is selected from the ramped command without P3's correction: at 1.05 m/s, below the run's
+// 1.1 m/s threshold, a fast walk slowed by a 40 N backward force gets a correction that takes the
+// ramp past 1.1 m/s, and stays a fast walk.
+TEST(Planner, VelocityIntegralDoesNotSelectTheGait) {
+  Loop& l = loop();
+  l.start();
+  l.external_force = Vector3(-40, 0, 0);
+  l.planner.settings.velocity_integral_gain = {0.0, 0.0, 0.5, 0.0};
+  LocomotionCommand cmd;
+  cmd.height = 0.85;
+  cmd.velocity = Vector3(1.05, 0, 0);
+  bool ran = false;
+  Scalar vf_max = 0, vsum = 0;
+  int vn = 0;
+  const int n = 12000;
+  for (int i = 0; i < n; ++i) {
+    l.tick(cmd);
+    ran = ran || l.planner.schedule.gait() == GaitType::Run;
+    vf_max = std::max(vf_max, l.planner.filteredVelocity().x());
+    if (i >= n - 4000) {
+      vsum += l.x.v.x();
+      ++vn;
+    }
+  }
+  std::printf("[ measured ] fast walk at 1.05 m/s: ramp up to %.3f m/s, mean v_x over the last 4 s %.4f m/s, correction %.4f m/s\n",
+              vf_max, vsum / vn, l.planner.velocityCorrection(GaitType::FastWalk).x());
+  EXPECT_GT(vf_max, l.planner.schedule.settings.v_run + 0.02);  // the corrected ramp passed the threshold
+  EXPECT_FALSE(ran);
+  EXPECT_NEAR(vsum / vn, 1.05, 0.02);
 }
 
 // Stopping while the measured CoM sways sideways at the gait frequency, as stepping in place makes
@@ -176,7 +218,6 @@ TEST(NoMalloc, PlannerTickWithMpcScheduleAndSwing) {
     }
     allocations = guard.allocations();
   }
-  l.planner.settings.velocity_integral_gain = {0.0, 0.0, 0.0, 0.0};
   EXPECT_EQ(allocations, 0);
   EXPECT_GT(solves, 100);
   EXPECT_TRUE(l.refs.body.p.allFinite());

@@ -113,8 +113,9 @@ struct PlannerSettings {
   /// P3: integral action on the horizontal velocity error, per gait (index GaitType; 0 = off)
   /// [1/s]. The WBC does not realise the SRB's plan exactly (the legs' own momentum), so a gait
   /// can settle below its command (without it the reference biped runs at 1.42 m/s of 1.6); the
-  /// correction removes that steady-state error. It integrates the command's error only while the ramp has reached its
-  /// target.
+  /// correction removes that steady-state error. It integrates the command's error only while the
+  /// ramp has reached its target (so a gain with k·|error|·dt above the ramp's step max_accel·dt
+  /// keeps it shut), and the gait is selected from the ramped command without it.
   std::array<Scalar, 4> velocity_integral_gain{0.0, 0.0, 0.0, 0.0};
   Scalar velocity_integral_limit = 0.3;  ///< bound on the correction's norm [m/s]
   /// Time constant [s] with which a correction decays while it does not integrate (the command
@@ -195,8 +196,9 @@ class LocomotionPlanner {
     const Scalar h = dt > 0.0 && std::isfinite(dt) ? dt : 0.0;
     // command ramp towards the command plus the current gait's integral correction (P3)
     Vector3 vc = cmd.velocity.allFinite() ? Vector3(cmd.velocity.x(), cmd.velocity.y(), 0.0) : Vector3::Zero();
-    updateVelocityIntegral(h, vc);
-    vc.template head<2>() += v_i_[std::size_t(schedule.gait())];
+    updateVelocityIntegral(h, vc, status_.input_valid);
+    const Vec<2> correction = v_i_[std::size_t(schedule.gait())];
+    vc.template head<2>() += correction;
     const Vector3 dv = vc - v_f_;
     const Scalar dvn = dv.norm(), dvmax = settings.max_accel * h;
     v_f_ += dvn > dvmax ? Vector3(dv * (dvmax / dvn)) : dv;
@@ -206,7 +208,9 @@ class LocomotionPlanner {
     height_ = std::isfinite(cmd.height) && cmd.height > 0.0 ? cmd.height : height_;
     // gait schedule (L1-L4); the automatic gait follows the ramped command, and Stand waits until
     // the CoM has slowed down (stopping from a run takes steps)
-    GaitType req = cmd.automatic_gait ? selectGait(v_f_.norm(), w_f_, schedule.requested(), schedule.settings) : cmd.gait;
+    // the gait follows the ramped command without P3's correction: the correction never selects a gait
+    const Scalar v_sel = (v_f_.template head<2>() - correction).norm();
+    GaitType req = cmd.automatic_gait ? selectGait(v_sel, w_f_, schedule.requested(), schedule.settings) : cmd.gait;
     const Vector3 cv = comVelocity();
     const Scalar tf = settings.stand_speed_filter;
     com_vel_f_ += (tf > 0.0 ? h / (tf + h) : 1.0) * (Vec<2>(cv.x(), cv.y()) - com_vel_f_);
@@ -297,22 +301,28 @@ class LocomotionPlanner {
            m.sole[1].allFinite() && std::isfinite(m.sole_yaw[0]) && std::isfinite(m.sole_yaw[1]);
   }
   // P3: the current gait's correction integrates the error between the command and the CoM
-  // velocity of the MPC's state (from the measured body; body-yaw axes) while the ramp has reached its target (command + correction);
-  // every other correction decays
-  void updateVelocityIntegral(Scalar h, const Vector3& vc) {
+  // velocity of the MPC's state (from the measured body; body-yaw axes) while the ramp has reached
+  // its target (command + correction) and the measurement is valid; every other correction decays
+  void updateVelocityIntegral(Scalar h, const Vector3& vc, bool measurement_valid) {
     const auto g = std::size_t(schedule.gait());
     const Scalar k = settings.velocity_integral_gain[g];
     const Scalar tc = settings.velocity_integral_decay;
     const Scalar decay = tc > 0.0 ? std::exp(-h / tc) : 0.0;
     const Vec<2> target = vc.template head<2>() + v_i_[g];
     const bool steady = (v_f_.template head<2>() - target).norm() < 1e-3;
+    const bool on = measurement_valid && k > 0.0 && std::isfinite(k) && steady;
     for (std::size_t i = 0; i < v_i_.size(); ++i)
-      if (i != g || !(k > 0.0 && steady)) v_i_[i] *= decay;
-    if (k > 0.0 && steady) {
+      if (i != g || !on) v_i_[i] *= decay;
+    if (on) {
       const Vector3 v = rotZ(yaw()).transpose() * comVelocity();
       v_i_[g] += h * k * (vc.template head<2>() - v.template head<2>());  // the command's error, not the ramp's
       const Scalar n = v_i_[g].norm(), lim = settings.velocity_integral_limit;
-      if (!(n <= lim)) v_i_[g] *= lim > 0.0 && n > 0.0 && std::isfinite(n) ? lim / n : 0.0;
+      if (!(n <= lim)) {
+        if (lim > 0.0 && std::isfinite(n))
+          v_i_[g] *= lim / n;
+        else
+          v_i_[g].setZero();  // a non-finite correction, or a bound <= 0 or NaN: no correction
+      }
     }
   }
   Vector3 com() const { return meas_.p + meas_.R * mpc.model.com_in_body; }

@@ -1032,7 +1032,7 @@ int run(const Options& opt) {
   for (std::size_t i = 0; opt.walk && !fell && i < segments.size(); ++i) {
     if (seg_speed_n[i] == 0) continue;
     const Scalar v_mean = seg_speed_sum[i] / Scalar(seg_speed_n[i]), c = segments[i].speed;
-    if (std::abs(v_mean - c) > std::max(opt.speed_tolerance * c, Scalar(0.1))) speed_ok = false;
+    if (std::abs(v_mean - c) > (c != 0 ? opt.speed_tolerance * std::abs(c) : Scalar(0.1))) speed_ok = false;
   }
   // --check-estimate: the estimator's errors against MuJoCo's free joint over the run within the
   // aims of docs/estimation.md (velocity RMSE 0.05 m/s, tilt RMSE 0.5 deg, height RMSE 1 cm) and its

@@ -76,13 +76,13 @@ struct SrbClosedLoop {
   Vector3 external_force = Vector3::Zero();  ///< applied at the CoM besides the feet (world) [N]
 
   /// Standing start of a 60 kg SRB, CoM at 0.85 m over soles at (0.03, +-0.1, 0), the whole
-  /// stance turned by `yaw` about the vertical through the CoM. P3 is off (the loop is shared by
-  /// the tests: each sets what it needs after start()).
+  /// stance turned by `yaw` about the vertical through the CoM, the planner's default settings
+  /// (the loop is shared by the tests: each sets what it needs after start()).
   void start(Scalar yaw = 0.0) {
+    planner.settings = locomotion::PlannerSettings{};
     planner.mpc.model.mass = 60.0;
     planner.mpc.model.inertia = Vector3(3.0, 2.6, 0.8).asDiagonal();
     planner.mpc.model.com_in_body = Vector3(0, 0, -0.05);
-    planner.settings.velocity_integral_gain = {0.0, 0.0, 0.0, 0.0};
     x = SrbState{};
     x.c = Vector3(0.03, 0, 0.85);
     x.R = Eigen::AngleAxisd(yaw, Vector3::UnitZ()).toRotationMatrix();

@@ -162,6 +162,83 @@ TEST(Planner, VelocityIntegralDoesNotSelectTheGait) {
   EXPECT_GT(vf_max, l.planner.schedule.settings.v_run + 0.02);  // the corrected ramp passed the threshold
   EXPECT_FALSE(ran);
   EXPECT_NEAR(vsum / vn, 1.05, 0.02);
+
+  // A run at 1.05 m/s (inside the run's hysteresis band) with its correction at work, then 0.95
+  // m/s: the fast walk is selected and kept. (The ramp still holds the run's decaying correction
+  // after the switch, which the fast walk does not subtract: the request can go back to the run
+  // for a while, as measured here; the last 3 s are a fast walk throughout.)
+  l.start();
+  l.external_force = Vector3(-60, 0, 0);
+  l.planner.settings.velocity_integral_gain = {0.0, 0.0, 0.0, 0.5};
+  cmd.velocity = Vector3(1.6, 0, 0);
+  for (int i = 0; i < 6000; ++i) l.tick(cmd);
+  cmd.velocity = Vector3(1.05, 0, 0);
+  for (int i = 0; i < 6000; ++i) l.tick(cmd);
+  ASSERT_EQ(l.planner.schedule.gait(), GaitType::Run);
+  const Scalar e_run = l.planner.velocityCorrection(GaitType::Run).norm();
+  cmd.velocity = Vector3(0.95, 0, 0);
+  int changes = 0;
+  bool fast_walk_at_the_end = true;
+  GaitType last = l.planner.schedule.requested();
+  for (int i = 0; i < 6000; ++i) {
+    l.tick(cmd);
+    changes += l.planner.schedule.requested() != last;
+    last = l.planner.schedule.requested();
+    if (i >= 3000) fast_walk_at_the_end = fast_walk_at_the_end && l.planner.schedule.gait() == GaitType::FastWalk;
+  }
+  std::printf("[ measured ] run (correction %.3f m/s) -> 0.95 m/s: %d changes of the requested gait, then %s\n", e_run,
+              changes, to_string(l.planner.schedule.gait()));
+  EXPECT_GT(e_run, 0.1);
+  EXPECT_TRUE(fast_walk_at_the_end);
+}
+
+// Bad P3 settings and measurements give no correction and finite references: a non-finite or
+// negative gain is off; a bound that is NaN, 0 or negative gives e = 0; an infinite bound with an
+// infinite gain too; ticks with a non-finite measurement do not integrate.
+TEST(Planner, VelocityIntegralBadSettingsGiveNoCorrection) {
+  const Scalar inf = std::numeric_limits<Scalar>::infinity(), nan = std::numeric_limits<Scalar>::quiet_NaN();
+  struct Case { Scalar gain, bound; };
+  const Case cases[] = {{inf, 0.3}, {nan, 0.3}, {-1.0, 0.3}, {0.5, nan}, {0.5, 0.0}, {0.5, -1.0}, {inf, inf}};
+  for (const Case& k : cases) {
+    Loop& l = loop();
+    l.start();
+    l.external_force = Vector3(-40, 0, 0);
+    l.planner.settings.velocity_integral_gain = {0.0, 0.0, 0.0, k.gain};
+    l.planner.settings.velocity_integral_limit = k.bound;
+    LocomotionCommand cmd;
+    cmd.height = 0.85;
+    cmd.velocity = Vector3(1.6, 0, 0);
+    bool finite = true;
+    Scalar worst = 0;
+    for (int i = 0; i < 5000; ++i) {
+      l.tick(cmd);
+      worst = std::max(worst, l.planner.velocityCorrection(GaitType::Run).norm());
+      finite = finite && l.planner.filteredVelocity().allFinite() && l.refs.body.p.allFinite() &&
+               l.refs.body.twist.allFinite() && l.refs.wrench[0].allFinite() && l.refs.wrench[1].allFinite();
+    }
+    EXPECT_EQ(l.planner.schedule.gait(), GaitType::Run) << k.gain << " " << k.bound;
+    EXPECT_EQ(worst, 0.0) << k.gain << " " << k.bound;
+    EXPECT_TRUE(finite) << k.gain << " " << k.bound;
+  }
+  // a valid run with its correction at work, then 300 ticks of non-finite measurements
+  Loop& l = loop();
+  l.start();
+  l.external_force = Vector3(-40, 0, 0);
+  l.planner.settings.velocity_integral_gain = {0.0, 0.0, 0.0, 0.5};
+  LocomotionCommand cmd;
+  cmd.height = 0.85;
+  cmd.velocity = Vector3(1.6, 0, 0);
+  for (int i = 0; i < 6000; ++i) l.tick(cmd);
+  const Scalar before = l.planner.velocityCorrection(GaitType::Run).norm();
+  Scalar worst = 0;
+  for (int i = 0; i < 300; ++i) {
+    l.m.pdot.x() = nan;
+    l.tick(cmd);
+    worst = std::max(worst, l.planner.velocityCorrection(GaitType::Run).norm());
+  }
+  std::printf("[ measured ] correction %.4f m/s before 300 non-finite measurements, at most %.4f during\n", before, worst);
+  EXPECT_GT(before, 0.1);
+  EXPECT_LE(worst, before);  // decays, never integrates the stale state
 }
 
 // Stopping while the measured CoM sways sideways at the gait frequency, as stepping in place makes

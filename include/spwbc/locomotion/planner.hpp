@@ -115,7 +115,7 @@ struct PlannerSettings {
   /// can settle below its command (without it the reference biped runs at 1.42 m/s of 1.6); the
   /// correction removes that steady-state error. It integrates the command's error only while the
   /// ramp has reached its target (so a gain with k·|error|·dt above the ramp's step max_accel·dt
-  /// keeps it shut), and the gait is selected from the ramped command without it.
+  /// keeps it shut). The gait is selected from the ramp minus the current gait's correction.
   std::array<Scalar, 4> velocity_integral_gain{0.0, 0.0, 0.0, 0.0};
   Scalar velocity_integral_limit = 0.3;  ///< bound on the correction's norm [m/s]
   /// Time constant [s] with which a correction decays while it does not integrate (the command
@@ -208,7 +208,8 @@ class LocomotionPlanner {
     height_ = std::isfinite(cmd.height) && cmd.height > 0.0 ? cmd.height : height_;
     // gait schedule (L1-L4); the automatic gait follows the ramped command, and Stand waits until
     // the CoM has slowed down (stopping from a run takes steps)
-    // the gait follows the ramped command without P3's correction: the correction never selects a gait
+    // the gait follows the ramp without the current gait's correction: that correction never
+    // takes its own gait up to the next
     const Scalar v_sel = (v_f_.template head<2>() - correction).norm();
     GaitType req = cmd.automatic_gait ? selectGait(v_sel, w_f_, schedule.requested(), schedule.settings) : cmd.gait;
     const Vector3 cv = comVelocity();
@@ -317,7 +318,7 @@ class LocomotionPlanner {
       const Vector3 v = rotZ(yaw()).transpose() * comVelocity();
       v_i_[g] += h * k * (vc.template head<2>() - v.template head<2>());  // the command's error, not the ramp's
       const Scalar n = v_i_[g].norm(), lim = settings.velocity_integral_limit;
-      if (!(n <= lim)) {
+      if (!std::isfinite(n) || !(n <= lim)) {
         if (lim > 0.0 && std::isfinite(n))
           v_i_[g] *= lim / n;
         else

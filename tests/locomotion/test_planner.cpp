@@ -25,6 +25,19 @@ Loop& loop() {
   static Loop l;
   return l;
 }
+// The shared loop started at heading `yaw` against an unmodelled force of `force` newtons backwards
+// along the heading, with P3's gains (index GaitType); `cmd` runs along the heading at `speed`.
+Loop& startAgainstForce(Scalar force, const std::array<Scalar, 4>& gains, Scalar speed, LocomotionCommand& cmd,
+                        Scalar yaw = 0.0) {
+  Loop& l = loop();
+  l.start(yaw);
+  l.external_force = -force * Vector3(std::cos(yaw), std::sin(yaw), 0);
+  l.planner.settings.velocity_integral_gain = gains;
+  cmd = LocomotionCommand{};
+  cmd.height = 0.85;
+  cmd.velocity = Vector3(speed, 0, 0);
+  return l;
+}
 }  // namespace
 
 TEST(Planner, FollowsSpeedThroughWalkFastWalkRunAndStops) {
@@ -78,15 +91,10 @@ TEST(Planner, VelocityIntegralRemovesASteadyStateDeficit) {
   const Vector3 heading(std::cos(kYaw), std::sin(kYaw), 0);
   Scalar vmean[3] = {0, 0, 0}, last_norm[3] = {0, 0, 0};
   for (int pass = 0; pass < 3; ++pass) {
-    Loop& l = loop();
-    l.start(kYaw);
-    l.external_force = -40.0 * heading;
-    auto& st = l.planner.settings;
-    st.velocity_integral_gain = {0.0, 0.0, 0.0, pass > 0 ? 0.5 : 0.0};
-    st.velocity_integral_limit = pass == 2 ? 0.1 : 0.3;
     LocomotionCommand cmd;
-    cmd.height = 0.85;
-    cmd.velocity = Vector3(1.6, 0, 0);
+    Loop& l = startAgainstForce(40, {0.0, 0.0, 0.0, pass > 0 ? 0.5 : 0.0}, 1.6, cmd, kYaw);
+    auto& st = l.planner.settings;
+    st.velocity_integral_limit = pass == 2 ? 0.1 : 0.3;
     Scalar vsum = 0, worst_norm = 0;
     int vn = 0;
     bool integrated_while_ramping = false, other_gaits_touched = false;
@@ -133,17 +141,12 @@ TEST(Planner, VelocityIntegralRemovesASteadyStateDeficit) {
   EXPECT_GT(vmean[2], vmean[0] + 0.05);
 }
 
-// The gait is selected from the ramped command without P3's correction: at 1.05 m/s, below the run's
-// 1.1 m/s threshold, a fast walk slowed by a 40 N backward force gets a correction that takes the
-// ramp past 1.1 m/s, and stays a fast walk.
+// The gait is selected from the ramp without the current gait's correction: at 1.05 m/s, below the
+// run's 1.1 m/s threshold, a fast walk slowed by a 40 N backward force gets a correction that takes
+// the ramp past 1.1 m/s, and stays a fast walk.
 TEST(Planner, VelocityIntegralDoesNotSelectTheGait) {
-  Loop& l = loop();
-  l.start();
-  l.external_force = Vector3(-40, 0, 0);
-  l.planner.settings.velocity_integral_gain = {0.0, 0.0, 0.5, 0.0};
   LocomotionCommand cmd;
-  cmd.height = 0.85;
-  cmd.velocity = Vector3(1.05, 0, 0);
+  Loop& l = startAgainstForce(40, {0.0, 0.0, 0.5, 0.0}, 1.05, cmd);
   bool ran = false;
   Scalar vf_max = 0, vsum = 0;
   int vn = 0;
@@ -167,10 +170,7 @@ TEST(Planner, VelocityIntegralDoesNotSelectTheGait) {
   // m/s: the fast walk is selected and kept. (The ramp still holds the run's decaying correction
   // after the switch, which the fast walk does not subtract: the request can go back to the run
   // for a while, as measured here; the last 3 s are a fast walk throughout.)
-  l.start();
-  l.external_force = Vector3(-60, 0, 0);
-  l.planner.settings.velocity_integral_gain = {0.0, 0.0, 0.0, 0.5};
-  cmd.velocity = Vector3(1.6, 0, 0);
+  startAgainstForce(60, {0.0, 0.0, 0.0, 0.5}, 1.6, cmd);
   for (int i = 0; i < 6000; ++i) l.tick(cmd);
   cmd.velocity = Vector3(1.05, 0, 0);
   for (int i = 0; i < 6000; ++i) l.tick(cmd);
@@ -200,14 +200,9 @@ TEST(Planner, VelocityIntegralBadSettingsGiveNoCorrection) {
   struct Case { Scalar gain, bound; };
   const Case cases[] = {{inf, 0.3}, {nan, 0.3}, {-1.0, 0.3}, {0.5, nan}, {0.5, 0.0}, {0.5, -1.0}, {inf, inf}};
   for (const Case& k : cases) {
-    Loop& l = loop();
-    l.start();
-    l.external_force = Vector3(-40, 0, 0);
-    l.planner.settings.velocity_integral_gain = {0.0, 0.0, 0.0, k.gain};
-    l.planner.settings.velocity_integral_limit = k.bound;
     LocomotionCommand cmd;
-    cmd.height = 0.85;
-    cmd.velocity = Vector3(1.6, 0, 0);
+    Loop& l = startAgainstForce(40, {0.0, 0.0, 0.0, k.gain}, 1.6, cmd);
+    l.planner.settings.velocity_integral_limit = k.bound;
     bool finite = true;
     Scalar worst = 0;
     for (int i = 0; i < 5000; ++i) {
@@ -221,13 +216,8 @@ TEST(Planner, VelocityIntegralBadSettingsGiveNoCorrection) {
     EXPECT_TRUE(finite) << k.gain << " " << k.bound;
   }
   // a valid run with its correction at work, then 300 ticks of non-finite measurements
-  Loop& l = loop();
-  l.start();
-  l.external_force = Vector3(-40, 0, 0);
-  l.planner.settings.velocity_integral_gain = {0.0, 0.0, 0.0, 0.5};
   LocomotionCommand cmd;
-  cmd.height = 0.85;
-  cmd.velocity = Vector3(1.6, 0, 0);
+  Loop& l = startAgainstForce(40, {0.0, 0.0, 0.0, 0.5}, 1.6, cmd);
   for (int i = 0; i < 6000; ++i) l.tick(cmd);
   const Scalar before = l.planner.velocityCorrection(GaitType::Run).norm();
   Scalar worst = 0;

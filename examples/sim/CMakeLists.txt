@@ -55,7 +55,7 @@ if(SPWBC_BUILD_TESTS)
     set_tests_properties(biped_walk_quick_${_ctrl} PROPERTIES LABELS mujoco TIMEOUT 300)
     # The whole locomotion profile (walk → fast walk → run with flight phases → stop, 21 s) on the
     # estimator: exit code 0 = stayed up and each segment's mean speed within 10 % of its command
-    # (measured: the walk 1 % and the fast walk 7 % below, the run within 0.5 %; without the
+    # (measured: the walk 1 % and the fast walk 7 % below, the run 2 % below; without the
     # planner's velocity integral the run is 10-11 % below) (4-6 s each).
     add_test(NAME biped_walk_profile_${_ctrl} COMMAND biped_sim --walk --speed-tolerance 0.1 --controller ${_ctrl})
     set_tests_properties(biped_walk_profile_${_ctrl} PROPERTIES LABELS mujoco TIMEOUT 600)

@@ -94,7 +94,7 @@ struct Options {
   Scalar walk_height_offset = -0.04;  // [m] CoM height command relative to the start pose (docs/locomotion.md)
   Scalar wrench_weight = -1;      // weight of the contact-wrench task (< 0: the task's default)
   Scalar speed_tolerance = 0.3;  // --walk: a segment's mean speed within this fraction of its command (exit code 3)
-  Scalar run_velocity_integral = 1.0;  // --walk: P3's gain in the run [1/s] (0: off)
+  Scalar run_velocity_integral = 0.6;  // --walk: P3's gain in the run [1/s] (0: off)
   Scalar run_wrench_weight = 0.2;  // --walk: that weight while the gait has flight phases (< 0: as in the other gaits)
   Scalar loop_force_weight = -1;  // weight of the loop-force minimisation (< 0: the task's default)
   Scalar lift_height = 0.042;     // [m] swing apex (h of S2; the library's default is 0.08; docs/locomotion.md)

@@ -132,7 +132,6 @@ TEST(Planner, VelocityIntegralRemovesASteadyStateDeficit) {
       EXPECT_EQ(l.planner.schedule.gait(), GaitType::Stand);
       EXPECT_LT(l.planner.velocityCorrection(GaitType::Run).norm(), 1e-4);
     }
-    st.velocity_integral_limit = 0.3;
   }
   EXPECT_LT(vmean[0], 1.6 - 0.05);  // without P3 the force costs the run speed
   EXPECT_NEAR(vmean[1], 1.6, 0.01);  // with it the command is met
@@ -255,7 +254,6 @@ TEST(Planner, StopsDespiteLateralSwayOfTheMeasuredCom) {
       if (t_stand < 0 && l.planner.schedule.gait() == GaitType::Stand) t_stand = i * kDt;
     }
     std::printf("[ measured ] stand_speed_filter %.1f s: Stand after %.3f s (-1: never)\n", filter, t_stand);
-    l.planner.settings.stand_speed_filter = PlannerSettings{}.stand_speed_filter;
     if (filter > 0) {
       EXPECT_EQ(l.planner.schedule.gait(), GaitType::Stand);
       EXPECT_GT(t_stand, 0.0);
@@ -467,7 +465,6 @@ TEST(Planner, MpcReferenceHeightFollowsTheFlightsOnlyInTheRun) {
     }
     (run && !off ? run_solves : (run ? off_solves : const_solves)) += 1;
   }
-  l.planner.settings.flight_height_reference = true;
   std::printf("[ measured ] %d run solves: |x_ref - P2| %.1e; %d walk / %d run-without-P2 solves: |x_ref - P1| %.1e; "
               "max |zdot_ref| %.3f m/s\n",
               run_solves, worst, const_solves, off_solves, worst_const, zdot_max);

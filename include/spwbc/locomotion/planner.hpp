@@ -112,7 +112,7 @@ struct PlannerSettings {
   bool flight_height_reference = true;
   /// P3: integral action on the horizontal velocity error, per gait (index GaitType; 0 = off)
   /// [1/s]. The WBC does not realise the SRB's plan exactly (the legs' own momentum), so a gait
-  /// can settle below its command (without it the reference biped runs at 1.42 m/s of 1.6); the
+  /// can settle below its command (11 % below in a run measured in docs/locomotion.md); the
   /// correction removes that steady-state error. It integrates the command's error only while the
   /// ramp has reached its target (so a gain with k·|error|·dt above the ramp's step max_accel·dt
   /// keeps it shut). The gait is selected from the ramp minus the current gait's correction.

@@ -63,6 +63,14 @@ if(SPWBC_BUILD_TESTS OR SPWBC_BUILD_EXAMPLES OR SPWBC_BUILD_BENCHMARKS)
   endif()
 endif()
 
+# The deployment configuration of a controller: code generated for this machine's CPU (AVX2, FMA,
+# AVX-512 where present) for every target of ours, the reference controllers included. Off by default
+# so that binaries and test tolerances stay those of the portable x86-64 baseline (docs/benchmarks.md).
+option(SPWBC_NATIVE "Compile every spwbc target with -march=native" OFF)
+if(SPWBC_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
 # Warnings used for every target of ours (not propagated to users).
 set(SPWBC_WARNINGS -Wall -Wextra -Werror -Wno-error=deprecated-declarations)
 

@@ -1,5 +1,4 @@
 find_package(benchmark REQUIRED CONFIG)
-option(SPWBC_BENCH_NATIVE "Compile benchmarks with -march=native" OFF)
 # Every benchmarks/bench_*.cpp becomes an executable of the same name.
 file(GLOB SPWBC_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
 foreach(src ${SPWBC_BENCH_SOURCES})
@@ -7,9 +6,6 @@ foreach(src ${SPWBC_BENCH_SOURCES})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE spwbc::spwbc benchmark::benchmark)
   target_compile_options(${name} PRIVATE ${SPWBC_WARNINGS} -O3)
-  if(SPWBC_BENCH_NATIVE)
-    target_compile_options(${name} PRIVATE -march=native)
-  endif()
 endforeach()
 
 # bench_rd_vs_fd links the reference controllers compiled once per build

@@ -352,6 +352,77 @@ TEST(Hqp, HotStartRepairsOneWorkingSetChange) {
   }
 }
 
+// Three variables, level 0: the equality x2 = 0 (so Z != I below it) and the row x0 + x1 >= 0;
+// the hard bound x1 <= 0.5; level 1: the tasks x0 = t, x1 = s. At level 1 the row and the bound
+// are hard rows of the null space that the hot start keeps out of its level QP while they are
+// inactive (checked on xi) and adds when violated.
+namespace {
+using HardRowsBelowAnEquality = Hqp<3, Level<1, 1>, Level<2, 0>>;
+void setHardRowsBelowAnEquality(HardRowsBelowAnEquality& h) {
+  h.level<0>().A << 0.0, 0.0, 1.0;
+  h.level<0>().b << 0.0;
+  h.level<0>().D << 1.0, 1.0, 0.0;
+  h.level<0>().lo << 0.0;
+  h.level<1>().A << 1.0, 0.0, 0.0, 0.0, 1.0, 0.0;
+  h.ub(1) = 0.5;
+}
+}  // namespace
+
+TEST(Hqp, HotStartAddsAndDropsHardRowsBelowAnEqualityLevel) {
+  static HardRowsBelowAnEquality hot, cold;
+  setHardRowsBelowAnEquality(hot);
+  setHardRowsBelowAnEquality(cold);
+  struct Call {
+    double t, s, x0, x1;  // task and the solution (analytic)
+  };
+  // nothing active; the row active (projection of (-0.5, 0.3) on x0 + x1 = 0); dropped again; the
+  // bound active; dropped again: one working-set change per call, made by the hot start (both
+  // levels hot; with the check of the rows outside the level QP removed, calls 2 and 4 return the
+  // unconstrained task, checked)
+  int call = 0;
+  spwbc::test::WorstError diff("Hqp |xi_hot - xi_cold| (hard rows below an equality level)");
+  for (const Call c : {Call{1.0, 0.2, 1.0, 0.2}, Call{-0.5, 0.3, -0.4, 0.4}, Call{1.0, 0.2, 1.0, 0.2},
+                       Call{0.2, 0.8, 0.2, 0.5}, Call{0.2, 0.3, 0.2, 0.3}}) {
+    hot.level<1>().b << c.t, c.s;
+    cold.level<1>().b << c.t, c.s;
+    ASSERT_EQ(hot.solve(true), QpStatus::Optimal);
+    ASSERT_EQ(cold.solve(false), QpStatus::Optimal);
+    EXPECT_NEAR(hot.solution()(0), c.x0, 1e-7) << "call " << call;  // eps = 1e-8 shrinks the step
+    EXPECT_NEAR(hot.solution()(1), c.x1, 1e-7) << "call " << call;
+    EXPECT_NEAR(hot.solution()(2), 0.0, 1e-12);
+    diff.add((hot.solution() - cold.solution()).norm());
+    if (call++ == 0) continue;
+    EXPECT_EQ(hot.hotLevels(), 2) << "call " << call;
+    EXPECT_EQ(hot.totalIterations(), 1) << "call " << call;
+  }
+  EXPECT_LT(diff.value(), 4e-15);  // measured 4.0e-16: the same level QPs, other factorisations
+}
+
+// The basis of the null space after the last solve (formed from the product form of Z on demand):
+// orthonormal, annihilated by the equality rows of the levels that updated it, of the dimension
+// an SVD gives.
+TEST(Hqp, NullspaceBasisIsOrthonormalAndAnnihilatesTheEqualities) {
+  std::mt19937 rng(spwbc::test::kSeed + 47);
+  static H3 h;
+  spwbc::test::WorstError orth("Hqp Z^T Z - I"), null("Hqp |[A_0; A_1] Z| / |[A_0; A_1]|");
+  for (int trial = 0; trial < 200; ++trial) {
+    randomHqp(h, rng, {trial % 2 == 1, false, false});
+    ASSERT_EQ(h.solve(trial % 3 != 0), QpStatus::Optimal);
+    Eigen::MatrixXd A(7, kN);
+    A << h.level<0>().A, h.level<1>().A;
+    const Eigen::MatrixXd Z = h.nullspaceBasis();
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(A);
+    int rank = 0;
+    for (int i = 0; i < svd.singularValues().size(); ++i) rank += svd.singularValues()(i) > 1e-9 * svd.singularValues()(0);
+    ASSERT_EQ(Z.cols(), kN - rank) << "trial " << trial;
+    orth.add((Z.transpose() * Z - Eigen::MatrixXd::Identity(Z.cols(), Z.cols())).norm());
+    null.add((A * Z).norm() / A.norm());
+  }
+  // measured 1.0e-15 and 3.7e-16: rounding of Householder products on 12 variables
+  EXPECT_LT(orth.value(), 1e-14);
+  EXPECT_LT(null.value(), 4e-15);
+}
+
 TEST(Hqp, HotStartRepairsStayWithinTheIterationBudget) {
   // Found in review: the repairs are active-set changes and count against max_total_iterations.
   // With a budget of 0 the row that becomes active cannot be added by a repair: the level falls

@@ -10,7 +10,9 @@
 //               lo_i <= D_i (xi* + Z z) + r    <= hi_i     (own slacks r, minimised)
 //               lb   <=      xi* + Z z         <= ub       (hard variable bounds, all levels)
 //
-// then xi* += Z z, r_i* = r, Z_i = Z_{i-1} * null(A_i Z_{i-1}). The slacks are explicit
+// then xi* += Z z, r_i* = r, Z_i = Z_{i-1} * null(A_i Z_{i-1}) (kept as a product of the levels'
+// compact-WY reflector factors, formed explicitly only when a level's active-set QP needs it;
+// docs/qp.md). The slacks are explicit
 // variables of the level QP (a block with identity Hessian, which the factorisation skips).
 // Since Z is orthonormal, eps ||z||^2 = eps ||xi_i - xi_{i-1}||^2: the regularisation
 // (HqpSettings::regularization, default 1e-8, must be > 0; 1e-12 works) is independent of the
@@ -48,6 +50,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <tuple>
 #include <utility>
 
@@ -143,6 +146,7 @@ class HqpCore {
   Side* ws = nullptr;  ///< num_levels x (sum_ineq + nv), row-major by level
   int* row_id = nullptr;
   int* qr_perm = nullptr;  ///< me: the column order of the pivoted QR in qr (householderQr)
+  double* qr_norms = nullptr;  ///< 2 me: its column norms (householderQr)
   const HqpLevelView* levels = nullptr;
   DenseQpCore* qp = nullptr;
   QpSettings* qp_settings = nullptr;  ///< the level QP's settings (budget set per level)
@@ -151,6 +155,8 @@ class HqpCore {
   WorkingSetLsq* lsq = nullptr;
   MatView Mw;
   double *mvec = nullptr, *zhot = nullptr, *uhot = nullptr, *ehot = nullptr, *rd = nullptr, *ab = nullptr;
+  double *xnew = nullptr, *dnew = nullptr, *prow = nullptr;  ///< lazy hard rows: xi* + Z z, D_j of it, one projected row
+  signed char* in_qp = nullptr;  ///< lazy hard rows: sum_ineq + nv flags, the hard row / bound key is in the level QP
   int *free_idx = nullptr, *act_row = nullptr;
   Side *act_side = nullptr, *row_side = nullptr, *fixed_side = nullptr;
 
@@ -158,6 +164,20 @@ class HqpCore {
   int hot_levels_ = 0;
   int hot_changes_ = 0;  ///< working-set changes of the last hotSolve()
   bool z_identity_ = true;
+  /// Product form of Z: Z = Q_0(:, r_0:k_0) Q_1(:, r_1:k_1) ... over the null-space updates of
+  /// rank r_f > 0 so far (nfac_ of them), each Q_f = I - V_f T_f V_f^T the compact WY form of that
+  /// level's reflectors (k_f x r_f), stored as V_f and U_f = T_f V_f(r_f:k_f, :)^T. The explicit
+  /// Z (the view Z) is formed only when a level needs it (ensureZ); zmat_ factors are in it.
+  struct NullFactor {
+    int k = 0, r = 0;
+    MatView V, U;
+  };
+  NullFactor* fac = nullptr;  ///< capacity num_levels - 1
+  int nfac_ = 0, zmat_ = 0;
+  bool zexplicit_ = false;
+  double *zy = nullptr, *tvec = nullptr;  ///< Z z (nv entries); U_f w (kMaxEq)
+  bool lazy_ = false;            ///< the current level's hot start keeps inactive hard rows out of its QP
+  int level_ = 0;                ///< the level being solved (solveLevel)
   int qr_rank_ = -1;  ///< rank of the current level's householderQr, -1: not factorised yet
   QpStatus status_ = QpStatus::NotSolved;
   int failed_level_ = -1;
@@ -179,13 +199,102 @@ class HqpCore {
     }
     k_ = nv;
     z_identity_ = true;
+    nfac_ = 0;
+    zmat_ = 0;
+    zexplicit_ = false;
     for (int i = 0; i < num_levels; ++i) {
       if (!solveLevel(i, warm_start)) break;
     }
     return status_;
   }
 
+  /// Forms the explicit Z (first k_ columns of the view Z) from the product form.
+  void ensureZ() {
+    MatMap Zm = Z.map();
+    if (!zexplicit_) {
+      if (nfac_ == 0) {
+        Zm.topLeftCorner(nv, nv).setIdentity();
+        zmat_ = 0;
+      } else {  // Q_0(:, r_0:) = I(:, r_0:) - V_0 U_0
+        const NullFactor& f = fac[0];
+        const int kc = f.k - f.r;
+        Zm.topLeftCorner(nv, kc).noalias() = -f.V.map().topLeftCorner(f.k, f.r) * f.U.map().topLeftCorner(f.r, kc);
+        for (int j = 0; j < kc; ++j) Zm(f.r + j, j) += 1.0;
+        zmat_ = 1;
+      }
+      zexplicit_ = true;
+    }
+    if (zmat_ < nfac_) applyFactors(Z.data, nv, Z.stride, zmat_);
+    zmat_ = nfac_;
+  }
+
  private:
+  /// A change of the hot start's working set (hotAttempt).
+  struct HotChange {
+    enum Kind { None, Row, Bound, Lazy } kind = None;  ///< Lazy: add a hard row not yet in the level QP (its key)
+    int index = -1;
+    Side side = Side::Inactive;
+    double score = 0.0;  ///< negative multiplier / scaled violation of the candidate
+  };
+  bool zCurrent() const { return zexplicit_ && zmat_ == nfac_; }
+  // X (m rows, column-major at data with outer stride; >= nv columns of capacity) holding
+  // X Z_{f0} (k_{f0} columns) <- X Z in its first k_ columns, factor by factor:
+  // (X Q_f)(:, r_f:k_f) = X(:, r_f:k_f) - (X V_f) U_f, the result moving r_f columns right each time.
+  void applyFactors(double* data, int m, int stride, int f0) {
+    MatMap W = lsq->wy.W.map();
+    if (m > W.rows()) {  // in blocks of the workspace's rows
+      for (int r0 = 0; r0 < m; r0 += static_cast<int>(W.rows())) applyFactors(data + r0, std::min(m - r0, static_cast<int>(W.rows())), stride, f0);
+      return;
+    }
+    MatMap X(data, m, nv, Eigen::OuterStride<>(stride));
+    int off = 0;
+    for (int i = f0; i < nfac_; ++i) {
+      const NullFactor& f = fac[i];
+      auto Wb = W.topLeftCorner(m, f.r);
+      Wb.noalias() = X.block(0, off, m, f.k) * f.V.map().topLeftCorner(f.k, f.r);
+      X.block(0, off + f.r, m, f.k - f.r).noalias() -= Wb * f.U.map().topLeftCorner(f.r, f.k - f.r);
+      off += f.r;
+    }
+    if (off > 0) {
+      for (int j = 0; j < k_; ++j) X.col(j) = X.col(j + off);
+    }
+  }
+  // X (m x nv at data, outer stride) <- X Z in its first k_ columns: by the explicit Z when it is
+  // current, otherwise through the factors.
+  void projectInPlace(double* data, int m, int stride) {
+    if (zCurrent()) {
+      MatMap W = lsq->wy.W.map();
+      const int cap = static_cast<int>(W.rows());
+      for (int r0 = 0; r0 < m; r0 += cap) {  // in blocks of the workspace's rows
+        const int mm = std::min(m - r0, cap);
+        MatMap X(data + r0, mm, nv, Eigen::OuterStride<>(stride));
+        W.topLeftCorner(mm, k_).noalias() = X * Z.map().leftCols(k_);
+        X.leftCols(k_) = W.topLeftCorner(mm, k_);
+      }
+    } else {
+      applyFactors(data, m, stride, 0);
+    }
+  }
+  // zy = Z z (nv entries) for z (k_ entries): Q_f(:, r_f:) w = [0; w] - V_f (U_f w), last factor first.
+  void multiplyZ(const double* z) {
+    VecMap y = vmap(zy, nv);
+    if (zCurrent()) {
+      y.noalias() = Z.map().leftCols(k_) * Eigen::Map<const Eigen::VectorXd>(z, k_);
+      return;
+    }
+    int off = nv - k_;
+    std::copy_n(z, k_, zy + off);
+    for (int i = nfac_ - 1; i >= 0; --i) {
+      const NullFactor& f = fac[i];
+      const int kc = f.k - f.r;
+      VecMap t = vmap(tvec, f.r);
+      t.noalias() = f.U.map().topLeftCorner(f.r, kc) * y.segment(off, kc);
+      off -= f.r;
+      y.segment(off, f.r).setZero();
+      y.segment(off, f.k).noalias() -= f.V.map().topLeftCorner(f.k, f.r) * t;
+    }
+  }
+
   QpStatus finish(QpStatus s, int lvl) {
     if (status_ == QpStatus::Optimal) {
       status_ = s;
@@ -211,29 +320,229 @@ class HqpCore {
     if (mi == 0) return;
     MatMap Cm = qp->C.map();
     const MatMap Dm = lv.D.map(), Zm = Z.map();
-    const VecMap xv = vmap(xi, nv);
-    VecMap dvv = vmap(dv, mi);
     const int first = row;
     if (z_identity_) {
       Cm.block(first, 0, mi, k) = Dm;
     } else {
       Cm.block(first, 0, mi, k).noalias() = Dm * Zm.leftCols(k);
     }
-    dvv.noalias() = Dm * xv;
-    for (int t = 0; t < mi; ++t) {
-      const double full = Dm.row(t).norm();
-      const int src = first + t;
-      const double proj = Cm.row(src).head(k).norm();
-      if (!(full > 0.0) || !(proj > settings->zero_row_tol * full)) continue;  // constant row
-      if (row != src) Cm.row(row).head(k) = Cm.row(src).head(k);
-      const double shift = lv.slack[t] + dv[t];
-      // z = 0 satisfies the row exactly in exact arithmetic; keep it feasible under roundoff
-      // (otherwise a dependent, slightly violated row could be reported as Infeasible).
-      qp->lo[row] = std::fmin(lv.lo[t] - shift, 0.0);
-      qp->hi[row] = std::fmax(lv.hi[t] - shift, 0.0);
-      row_id[row] = lv.row_offset + t;
-      ++row;
+    for (int t = 0; t < mi; ++t) keepHardRow(lv.row_offset + t, first + t, k, row);
+  }
+  // Row src (>= row) of C holds hard row `key` projected on the null space (k entries). Unless the
+  // row is constant there (a row of D_j with ||D_j Z|| <= zero_row_tol ||D_j||, or a bound row with
+  // ||Z(v,:)|| <= zero_row_tol: its value is fixed and feasible, it is not in the level QP), it is
+  // moved to row `row` with its bounds shifted by xi* (and the frozen slack), widened to contain
+  // z = 0, and row advances. (z = 0 satisfies them in exact arithmetic; keeping it feasible under
+  // roundoff stops a dependent, slightly violated row from being reported as Infeasible.)
+  void keepHardRow(int key, int src, int k, int& row) {
+    DenseQpCore& q = *qp;
+    MatMap Cm = q.C.map();
+    const double proj = Cm.row(src).head(k).norm();
+    double lo = 0.0, hi = 0.0;
+    if (key < sum_ineq) {
+      const HqpLevelView& lv = rowLevel(key);
+      const int t = key - lv.row_offset;
+      const auto Dt = lv.D.map().row(t);
+      const double full = Dt.norm();
+      if (!(full > 0.0) || !(proj > settings->zero_row_tol * full)) return;
+      const double shift = lv.slack[t] + Dt.dot(vmap(xi, nv));
+      lo = std::fmin(lv.lo[t] - shift, 0.0);
+      hi = std::fmax(lv.hi[t] - shift, 0.0);
+    } else {
+      const int v = key - sum_ineq;
+      if (!(proj > settings->zero_row_tol)) return;  // fixed by the equalities
+      lo = std::fmin(lb[v] - xi[v], 0.0);
+      hi = std::fmax(ub[v] - xi[v], 0.0);
     }
+    if (row != src) Cm.row(row).head(k) = Cm.row(src).head(k);
+    q.lo[row] = lo;
+    q.hi[row] = hi;
+    row_id[row] = key;
+    in_qp[key] = 1;
+    ++row;
+  }
+  // The rows of level I's QP (nq = k + mi variables, q.C / lo / hi / lb / ub, row_id): hard rows
+  // of the levels above and bound rows (Z != I), their count in hard_rows; then the simple bounds
+  // (Z = I) and the level's own soft rows. Returns the number of rows. lazy (the hot start's lazy
+  // hard rows): of the hard rows, only those active in the working set `mine`.
+  int setupRows(int I, int k, bool lazy, const Side* mine, int& hard_rows) {
+    const HqpLevelView& lv = levels[I];
+    const int mi = lv.mi, nq = k + mi;
+    DenseQpCore& q = *qp;
+    MatMap Cm = q.C.map();
+    if (!lazy && !z_identity_) ensureZ();  // the hard rows D_j Z and bound rows Z(v,:)
+    const MatMap Dm = lv.D.map(), Zm = Z.map();
+    const VecMap xv = vmap(xi, nv);
+    q.setDimensions(nq, 0, q.cap_i);
+    // Rows: hard rows of higher levels, then bounds (levels with Z != I), then own soft rows.
+    int row = 0;
+    std::fill_n(in_qp, sum_ineq + nv, static_cast<signed char>(0));
+    if (lazy) {
+      auto gather = [&](int key) {
+        if (mine[key] != Side::Inactive && gatherRow(key, row)) ++row;
+      };
+      for (int key = 0; key < lv.row_offset; ++key) gather(key);  // the rows of the levels above
+      if (!z_identity_) {
+        for (int v = 0; v < nv; ++v) gather(sum_ineq + v);
+      }
+      row = projectHardRows(0, row, k);
+    } else {
+      for (int j = 0; j < I; ++j) appendHardRowsCompact(levels[j], k, row);
+    }
+    std::fill_n(q.lb, nq, -kInf);
+    std::fill_n(q.ub, nq, kInf);
+    if (z_identity_) {
+      // Simple bounds on z = xi - xi* (xi* != 0 when the levels above had only inequality
+      // rows), widened to contain z = 0 like the hard rows.
+      for (int v = 0; v < nv; ++v) {
+        q.lb[v] = lb[v] == -kInf ? -kInf : std::fmin(lb[v] - xi[v], 0.0);
+        q.ub[v] = ub[v] == kInf ? kInf : std::fmax(ub[v] - xi[v], 0.0);
+      }
+      if (I == 0) {  // level 0: the bounds themselves (xi* = 0; no widening)
+        std::copy_n(lb, nv, q.lb);
+        std::copy_n(ub, nv, q.ub);
+      }
+    } else if (!lazy) {
+      for (int v = 0; v < nv; ++v) {
+        if (lb[v] == -kInf && ub[v] == kInf) continue;
+        Cm.row(row).head(k) = Zm.row(v).head(k);
+        keepHardRow(sum_ineq + v, row, k, row);
+      }
+    }
+    hard_rows = row;
+    if (mi > 0) {
+      if (z_identity_) {
+        Cm.block(row, 0, mi, k) = Dm;
+      } else {
+        Cm.block(row, 0, mi, nv) = Dm;
+        projectInPlace(&Cm(row, 0), mi, q.C.stride);
+      }
+      VecMap dvv = vmap(dv, mi);
+      dvv.noalias() = Dm * xv;
+      for (int t = 0; t < mi; ++t) {
+        q.lo[row + t] = lv.lo[t] - dv[t];
+        q.hi[row + t] = lv.hi[t] - dv[t];
+        row_id[row + t] = lv.row_offset + t;
+      }
+      row += mi;
+      if (hard_rows > 0) Cm.block(0, k, hard_rows, mi).setZero();
+      Cm.block(hard_rows, k, mi, mi).setIdentity();
+    }
+    q.setDimensions(nq, 0, row);
+    return row;
+  }
+  // The level above that owns hard row `key` (< sum_ineq) of the working sets.
+  const HqpLevelView& rowLevel(int key) const {
+    int j = 0;
+    while (key >= levels[j].row_offset + levels[j].mi) ++j;
+    return levels[j];
+  }
+  // Lazy hard rows: copies hard row `key` unprojected into row `at` of C (nv entries; row_id[at] =
+  // key): a row of D_j, or the unit row e_v of a bound row (keys sum_ineq + v). False for a bound
+  // row without a finite bound or an all-zero row (never in a level QP).
+  bool gatherRow(int key, int at) {
+    MatMap Cm = qp->C.map();
+    if (key < sum_ineq) {
+      const HqpLevelView& lv = rowLevel(key);
+      Cm.row(at).head(nv) = lv.D.map().row(key - lv.row_offset);
+    } else {
+      const int v = key - sum_ineq;
+      if (lb[v] == -kInf && ub[v] == kInf) return false;
+      Cm.row(at).head(nv).setZero();
+      Cm(at, v) = 1.0;
+    }
+    row_id[at] = key;
+    return true;
+  }
+  // Rows [first, end) of C gathered by gatherRow: projected on the null space (D_j Z, Z(v,:)) and
+  // kept or dropped by keepHardRow (compacted). Returns the new end.
+  int projectHardRows(int first, int end, int k) {
+    if (end > first && !z_identity_) projectInPlace(&qp->C.map()(first, 0), end - first, qp->C.stride);
+    int row = first;
+    for (int src = first; src < end; ++src) keepHardRow(row_id[src], src, k, row);
+    return row;
+  }
+  // violation beyond the active-set QP's stopping rule (QpSettings::feasibility_tol):
+  // val < bound with (bound - val) / ||row|| > tol max(1, |bound| / ||row||)
+  static bool belowTol(double val, double bound, double nrm, double ftol) {
+    return (bound - val) / nrm > ftol * std::fmax(1.0, std::fabs(bound) / nrm);
+  }
+  // Lazy hard rows (solveLevel): the hard rows of the levels above level I and the bound rows that
+  // are not in the level QP, checked at the hot start's step z (k entries) by the test the level
+  // QP's rows get (hotAttempt): row value D_j (xi* + Z z) - D_j xi* against the interval shifted by
+  // the frozen slack and widened to contain 0, scaled by the projected norm ||D_j Z||. Only a row
+  // outside its interval is projected (for that norm); rows constant on the null space are not in
+  // the level QP and are skipped, as appendHardRowsCompact skips them. Returns the number of
+  // violated rows, the most violated one (scaled violation) in `best`; -1 on a non-finite value.
+  // Leaves xi* + Z z in xnew.
+  int lazyViolations(int I, int k, double* z, HotChange& best) {
+    const VecMap xv = vmap(xi, nv);
+    VecMap xn = vmap(xnew, nv);
+    xn = xv;
+    if (z_identity_) {
+      xn += vmap(z, nv);
+    } else {
+      multiplyZ(z);
+      xn += vmap(zy, nv);
+    }
+    const double ftol = settings->qp.feasibility_tol;
+    int count = 0;
+    auto check = [&](int key, double val, double lo, double hi, double nrm) {
+      if (lo > -kInf && belowTol(val, lo, nrm, ftol)) {
+        ++count;
+        if (best.kind == HotChange::None || (lo - val) / nrm > best.score) best = {HotChange::Lazy, key, Side::Lower, (lo - val) / nrm};
+      } else if (hi < kInf && belowTol(-val, -hi, nrm, ftol)) {
+        ++count;
+        if (best.kind == HotChange::None || (val - hi) / nrm > best.score) best = {HotChange::Lazy, key, Side::Upper, (val - hi) / nrm};
+      }
+    };
+    for (int j = 0; j < I; ++j) {
+      const HqpLevelView& lv = levels[j];
+      const int mi = lv.mi;
+      if (mi == 0) continue;
+      const MatMap Dm = lv.D.map();
+      VecMap d0 = vmap(dv, mi), d1 = vmap(dnew, mi);
+      d0.noalias() = Dm * xv;
+      d1.noalias() = Dm * xn;
+      for (int t = 0; t < mi; ++t) {
+        if (in_qp[lv.row_offset + t]) continue;
+        const double shift = lv.slack[t] + d0[t];
+        const double lo = std::fmin(lv.lo[t] - shift, 0.0), hi = std::fmax(lv.hi[t] - shift, 0.0);
+        const double val = d1[t] - d0[t];
+        if (!std::isfinite(val)) return -1;
+        if (!(lo - val > 0.0) && !(val - hi > 0.0)) continue;  // inside: no norm needed
+        const double full = Dm.row(t).norm();
+        double proj = full;
+        if (!z_identity_) {
+          vmap(prow, nv) = Dm.row(t).transpose();
+          projectInPlace(prow, 1, 1);
+          proj = vmap(prow, k).norm();
+        }
+        if (!(full > 0.0) || !(proj > settings->zero_row_tol * full)) continue;  // constant row
+        check(lv.row_offset + t, val, lo, hi, proj);
+      }
+    }
+    if (!z_identity_) {
+      for (int v = 0; v < nv; ++v) {
+        if ((lb[v] == -kInf && ub[v] == kInf) || in_qp[sum_ineq + v]) continue;
+        const double lo = std::fmin(lb[v] - xi[v], 0.0), hi = std::fmax(ub[v] - xi[v], 0.0);
+        const double val = xn[v] - xi[v];
+        if (!std::isfinite(val)) return -1;
+        if (!(lo - val > 0.0) && !(val - hi > 0.0)) continue;
+        double nrm = 0.0;  // ||Z(v,:)||
+        if (zCurrent()) {
+          nrm = Z.map().row(v).head(k).norm();
+        } else {
+          std::fill_n(prow, nv, 0.0);
+          prow[v] = 1.0;
+          projectInPlace(prow, 1, 1);
+          nrm = vmap(prow, k).norm();
+        }
+        if (!(nrm > settings->zero_row_tol)) continue;  // fixed by equalities: not a bound row
+        check(sum_ineq + v, val, lo, hi, nrm);
+      }
+    }
+    return count;
   }
 
   bool solveLevel(int I, bool warm) {
@@ -241,7 +550,8 @@ class HqpCore {
     HqpLevelResults& res = *lv.res;
     const int me = lv.me, mi = lv.mi;
     const int k = k_;
-    const MatMap Am = lv.A.map(), Dm = lv.D.map(), Zm = Z.map();
+    level_ = I;
+    const MatMap Am = lv.A.map(), Dm = lv.D.map();
     MatMap Bm = B.map();
     VecMap xv = vmap(xi, nv);
     res.num_variables = k;
@@ -261,84 +571,45 @@ class HqpCore {
         return false;
       }
     }
-    // B = A_i Z, c = b_i - A_i xi*  (eq. 11 objective in z)
-    if (me > 0) {
-      if (z_identity_) {
-        Bm.topRows(me) = Am;
-      } else {
-        Bm.topLeftCorner(me, k).noalias() = Am * Zm.leftCols(k);
-      }
-      VecMap cv = vmap(c, me);
-      cv = vmap(lv.b, me);
-      cv.noalias() -= Am * xv;
+    // Lazy hard rows: the hot start's level QP holds only the hard rows and bound rows that are
+    // active in the previous working set; the others it checks at its solution on xi
+    // (lazyViolations) and adds one when violated, as a repair. Neither the other rows'
+    // projections D_j Z, Z(v,:) nor the explicit Z are formed unless the active-set QP needs them.
+    Side* mine = levelWs(I);
+    lazy_ = warm && settings->hot_start && I > 0;
+    if (!lazy_ && !z_identity_ && k + mi > 0) ensureZ();  // the level's rows need it anyway
+    // B = A_i Z, c = b_i - A_i xi*  (eq. 11 objective in z), of the rows of A_i that are not all
+    // zero (padding rows add a constant to the objective): mb rows
+    int mb = 0;
+    for (int t = 0; t < me; ++t) {
+      if (!(Am.row(t).squaredNorm() > 0.0)) continue;
+      Bm.row(mb).head(nv) = Am.row(t);
+      c[mb] = lv.b[t] - Am.row(t).dot(xv);
+      ++mb;
     }
+    if (mb > 0 && !z_identity_) projectInPlace(B.data, mb, B.stride);
     // The null-space update's pivoted QR of B^T, run to completion: factorised before the level
     // solve, it is also the LQ form of the hot start's task when no row of the level is active.
-    qr_rank_ = me > 0 && I + 1 < num_levels && k > 0 ? householderQr(me, k) : -1;
+    qr_rank_ = mb > 0 && I + 1 < num_levels && k > 0 ? householderQr(mb, k) : -1;
     const int nq = k + mi;
     if (nq > 0) {
       DenseQpCore& q = *qp;
-      MatMap Hm = q.H.map(), Cm = q.C.map();
+      MatMap Hm = q.H.map();
       VecMap g = vmap(q.g, nq);
-      q.setDimensions(nq, 0, q.cap_i);
-      // Rows: hard rows of higher levels, then bounds (levels with Z != I), then own soft rows.
-      int row = 0;
-      for (int j = 0; j < I; ++j) appendHardRowsCompact(levels[j], k, row);
-      std::fill_n(q.lb, nq, -kInf);
-      std::fill_n(q.ub, nq, kInf);
-      if (z_identity_) {
-        // Simple bounds on z = xi - xi* (xi* != 0 when the levels above had only inequality
-        // rows), widened to contain z = 0 like the hard rows.
-        for (int v = 0; v < nv; ++v) {
-          q.lb[v] = lb[v] == -kInf ? -kInf : std::fmin(lb[v] - xi[v], 0.0);
-          q.ub[v] = ub[v] == kInf ? kInf : std::fmax(ub[v] - xi[v], 0.0);
-        }
-        if (I == 0) {  // level 0: the bounds themselves (xi* = 0; no widening)
-          std::copy_n(lb, nv, q.lb);
-          std::copy_n(ub, nv, q.ub);
-        }
-      } else {
-        for (int v = 0; v < nv; ++v) {
-          if (lb[v] == -kInf && ub[v] == kInf) continue;
-          if (!(Zm.row(v).head(k).norm() > settings->zero_row_tol)) continue;  // fixed by equalities
-          Cm.row(row).head(k) = Zm.row(v).head(k);
-          q.lo[row] = std::fmin(lb[v] - xi[v], 0.0);  // z = 0 stays feasible (see above)
-          q.hi[row] = std::fmax(ub[v] - xi[v], 0.0);
-          row_id[row] = sum_ineq + v;
-          ++row;
-        }
-      }
-      const int hard_rows = row;
-      if (mi > 0) {
-        if (z_identity_) {
-          Cm.block(row, 0, mi, k) = Dm;
-        } else {
-          Cm.block(row, 0, mi, k).noalias() = Dm * Zm.leftCols(k);
-        }
-        VecMap dvv = vmap(dv, mi);
-        dvv.noalias() = Dm * xv;
-        for (int t = 0; t < mi; ++t) {
-          q.lo[row + t] = lv.lo[t] - dv[t];
-          q.hi[row + t] = lv.hi[t] - dv[t];
-          row_id[row + t] = lv.row_offset + t;
-        }
-        row += mi;
-        if (hard_rows > 0) Cm.block(0, k, hard_rows, mi).setZero();
-        Cm.block(hard_rows, k, mi, mi).setIdentity();
-      }
-      q.setDimensions(nq, 0, row);
-      Side* mine = levelWs(I);
+      int hard_rows = 0;
+      int row = setupRows(I, k, lazy_, mine, hard_rows);
       QpStatus st = QpStatus::Optimal;
-      const bool hot = warm && settings->hot_start && hotSolve(k, me, hard_rows, row, mine);
+      const bool hot = warm && settings->hot_start && hotSolve(k, mb, hard_rows, row, mine);
+      if (!hot && lazy_) row = setupRows(I, k, false, mine, hard_rows);  // every row, for the QP
       if (hot) {
         ++hot_levels_;
         res.iterations = hot_changes_;  // the working-set changes of its repairs
         total_iterations_ += hot_changes_;
       } else {
         // Hessian [B^T B + eps I, 0; 0, I], gradient [-B^T c; 0]
-        if (me > 0) {
-          Hm.topLeftCorner(k, k).noalias() = Bm.topLeftCorner(me, k).transpose() * Bm.topLeftCorner(me, k);
-          g.head(k).noalias() = -Bm.topLeftCorner(me, k).transpose() * vmap(c, me);
+        if (mb > 0) {
+          Hm.topLeftCorner(k, k).noalias() = Bm.topLeftCorner(mb, k).transpose() * Bm.topLeftCorner(mb, k);
+          g.head(k).noalias() = -Bm.topLeftCorner(mb, k).transpose() * vmap(c, mb);
         } else {
           Hm.topLeftCorner(k, k).setZero();
           g.head(k).setZero();
@@ -353,7 +624,7 @@ class HqpCore {
         q.setIdentityTail(mi);
         // Cholesky factor of B^T B + eps I from the QR of [B; sqrt(eps) I] (conditioning of B, not
         // of B^T B: rank-deficient tasks are handled by the factorisation, eps only breaks ties).
-        q.factorLeastSquares(B, me, settings->regularization);
+        q.factorLeastSquares(B, mb, settings->regularization);
         // Iteration budget: per level (qp.max_iterations) and per solve (max_total_iterations).
         const int left = settings->max_total_iterations - total_iterations_;
         qp_settings->max_iterations = std::min(settings->qp.max_iterations, left);
@@ -379,11 +650,14 @@ class HqpCore {
       }
       // xi* += Z z
       double* zsol = hot ? zhot : q.x;
-      if (k > 0) {
+      if (hot && lazy_) {
+        xv = vmap(xnew, nv);  // xi* + Z z of the accepted attempt (lazyViolations)
+      } else if (k > 0) {
         if (z_identity_) {
           xv += vmap(zsol, nv);
         } else {
-          xv.noalias() += Zm.leftCols(k) * vmap(zsol, k);
+          multiplyZ(zsol);
+          xv += vmap(zy, nv);
         }
       }
     } else {
@@ -401,9 +675,8 @@ class HqpCore {
     // Null space update N_i = N_{i-1} null(A_i N_{i-1}) by pivoted Householder QR of B^T.
     if (me > 0) {
       if (I + 1 < num_levels && k > 0) {
-        const bool was_identity = z_identity_;
-        z_identity_ = false;  // Z is written by nullspaceUpdate (from the identity when it was one)
-        const int rank = nullspaceUpdate(qr_rank_, k, was_identity);
+        z_identity_ = false;  // the bounds are rows Z(v,:) from here on (Z = I if the rank is 0)
+        const int rank = nullspaceUpdate(std::max(qr_rank_, 0), k);
         res.rank = rank;
         k_ = k - rank;
       }  // the last level's rank is not needed (and not computed: rank stays 0)
@@ -442,22 +715,43 @@ class HqpCore {
       HotChange ch;
       if (hotAttempt(k, me, hard_rows, row, ch)) break;
       if (ch.kind == HotChange::None || attempt >= repairs) return false;
-      if (ch.kind == HotChange::Row) row_side[ch.index] = ch.side;
-      else fixed_side[ch.index] = ch.side;
+      if (ch.kind == HotChange::Row) {
+        row_side[ch.index] = ch.side;
+      } else if (ch.kind == HotChange::Bound) {
+        fixed_side[ch.index] = ch.side;
+      } else if (!insertHardRow(ch.index, ch.side, k, hard_rows, row)) {
+        return false;
+      }
       hot_changes_ = attempt + 1;
     }
     storeWorkingSet(mine, row, row_side, fixed_side);  // accepted: the working set stays
     return true;
   }
 
+  // Lazy hard rows: a violated hard row `key` (not in the level QP) joins it active on `side`, at
+  // row hard_rows (the own soft rows move down by one). False if it does not fit.
+  bool insertHardRow(int key, Side side, int k, int& hard_rows, int& row) {
+    DenseQpCore& q = *qp;
+    if (row >= q.cap_i) return false;
+    MatMap Cm = q.C.map();
+    const int cols = q.n_;
+    for (int r = row - 1; r >= hard_rows; --r) {
+      Cm.row(r + 1).head(cols) = Cm.row(r).head(cols);
+      q.lo[r + 1] = q.lo[r];
+      q.hi[r + 1] = q.hi[r];
+      row_id[r + 1] = row_id[r];
+      row_side[r + 1] = row_side[r];
+    }
+    if (!gatherRow(key, hard_rows) || projectHardRows(hard_rows, hard_rows + 1, k) != hard_rows + 1) return false;
+    Cm.row(hard_rows).segment(k, cols - k).setZero();  // no slack column
+    row_side[hard_rows] = side;
+    ++hard_rows;
+    ++row;
+    q.setDimensions(cols, 0, row);
+    return true;
+  }
   // One working-set solve of hotSolve() and its KKT check: true if accepted; otherwise false, with
   // the repairing change of the working set in ch (kind None: not repairable).
-  struct HotChange {
-    enum Kind { None, Row, Bound } kind = None;
-    int index = -1;
-    Side side = Side::Inactive;
-    double score = 0.0;  ///< negative multiplier / scaled violation of the candidate
-  };
   bool hotAttempt(int k, int me, int hard_rows, int row, HotChange& ch) {
     DenseQpCore& q = *qp;
     const MatMap Cm = q.C.map();
@@ -499,17 +793,13 @@ class HqpCore {
     // max(1, || |M|^T (|M||z| + |m|) + eps |z| + |N||u| ||_inf), and the bound multipliers.
     const double* g = lsq->gradient();
     double* t = rd + k;  // nr entries: |M||z| + |m|
-    for (int i = 0; i < nr; ++i) t[i] = std::fabs(mvec[i]);
+    VecMap tv = vmap(t, nr);
+    tv = vmap(mvec, nr).cwiseAbs();
     for (int j = 0; j < k; ++j) {
       rd[j] = g[j];
-      const double zj = std::fabs(zhot[j]);
-      for (int i = 0; i < nr; ++i) t[i] += std::fabs(Mm(i, j)) * zj;
+      tv += std::fabs(zhot[j]) * Mm.col(j).head(nr).cwiseAbs();
     }
-    for (int j = 0; j < k; ++j) {
-      double acc = eps * std::fabs(zhot[j]);
-      for (int i = 0; i < nr; ++i) acc += std::fabs(Mm(i, j)) * t[i];
-      ab[j] = acc;
-    }
+    for (int j = 0; j < k; ++j) ab[j] = eps * std::fabs(zhot[j]) + Mm.col(j).head(nr).cwiseAbs().dot(tv);
     for (int a = 0; a < qa; ++a) {
       const double ua = act_side[a] == Side::Upper ? -uhot[a] : uhot[a];
       const int r = act_row[a];
@@ -556,9 +846,7 @@ class HqpCore {
     // the QP would still accept), active hard rows tight to the KKT check's scale
     // kkt_tol max(1, |bound|, ||row||, sum_j |row_j z_j|), active soft rows on their violated side.
     const double ftol = settings->qp.feasibility_tol;
-    auto below = [&](double val, double bound, double nrm) {  // val < bound beyond the QP's tolerance
-      return (bound - val) / nrm > ftol * std::fmax(1.0, std::fabs(bound) / nrm);
-    };
+    auto below = [ftol](double val, double bound, double nrm) { return belowTol(val, bound, nrm, ftol); };
     for (int r = 0; r < row; ++r) {
       double val = 0.0, abs_sum = 0.0, nrm2 = 0.0;
       for (int j = 0; j < k; ++j) {
@@ -602,6 +890,17 @@ class HqpCore {
         else if (q.ub[v] < kInf && below(-zhot[v], -q.ub[v], 1.0)) consider(add, HotChange::Bound, v, Side::Upper, zhot[v] - q.ub[v]);
       }
     }
+    // Lazy hard rows (solveLevel): the hard rows not in the level QP, checked on xi; a violated one
+    // is an `add` candidate like a violated row of the QP.
+    if (lazy_) {
+      HotChange lz;
+      const int n = lazyViolations(level_, k, zhot, lz);
+      if (n < 0) return false;
+      if (n > 0) {
+        consider(add, lz.kind, lz.index, lz.side, lz.score);
+        candidates += n - 1;
+      }
+    }
     ch = drop.kind != HotChange::None ? drop : add;
     if (candidates > settings->hot_repair_candidates) {  // more than one change away: the QP's work
       ch = HotChange{};
@@ -613,33 +912,37 @@ class HqpCore {
   // Householder QR with column pivoting of B^T (k x me) in qr, all min(k, me) steps (column order
   // in qr_perm); returns the numerical rank: the steps before the first pivot column whose norm is
   // below rank_tol times the largest column norm (the later steps do not change those reflectors).
+  // The trailing columns' norms are downdated after each step, and recomputed where the downdate
+  // has cancelled (LAPACK's xGEQP3 rule, Drmac & Bujanovic 2008), so a pivot near the rank
+  // tolerance is always compared with a recomputed norm.
   int householderQr(int me, int k) {
     MatMap Q = qr.map();
     VecMap tv = vmap(tau, me);
     Q.topLeftCorner(k, me) = B.map().topLeftCorner(me, k).transpose();
+    double* vn1 = qr_norms;       // partial column norms
+    double* vn2 = qr_norms + me;  // norms at the last recomputation
     double maxnorm = 0.0;
     for (int j = 0; j < me; ++j) {
-      maxnorm = std::fmax(maxnorm, Q.col(j).head(k).norm());
+      vn1[j] = vn2[j] = Q.col(j).head(k).norm();
+      maxnorm = std::fmax(maxnorm, vn1[j]);
       qr_perm[j] = j;
     }
     const double tol = settings->rank_tol * maxnorm;
+    const double tol3z = std::sqrt(std::numeric_limits<double>::epsilon());
     const int steps = std::min(k, me);
     int rank = 0;
     bool full = true;
     for (int j = 0; j < steps; ++j) {
       int p = j;
-      double best = -1.0;
-      for (int cc = j; cc < me; ++cc) {
-        const double nrm = Q.col(cc).segment(j, k - j).squaredNorm();
-        if (nrm > best) {
-          best = nrm;
-          p = cc;
-        }
+      for (int cc = j + 1; cc < me; ++cc) {
+        if (vn1[cc] > vn1[p]) p = cc;
       }
-      if (!(std::sqrt(best) > tol) || maxnorm == 0.0) full = false;
+      if (!(vn1[p] > tol) || maxnorm == 0.0) full = false;
       if (p != j) {
         Q.col(j).head(k).swap(Q.col(p).head(k));
         std::swap(qr_perm[j], qr_perm[p]);
+        vn1[p] = vn1[j];
+        vn2[p] = vn2[j];
       }
       double beta = 0.0;
       auto col = Q.col(j).segment(j, k - j);
@@ -650,19 +953,33 @@ class HqpCore {
       } else if (j + 1 < me) {
         Q.block(j, j + 1, 1, me - j - 1) *= (1.0 - tv(j));
       }
+      for (int cc = j + 1; cc < me; ++cc) {  // the norms of rows j+1..k-1 of the trailing columns
+        if (vn1[cc] == 0.0) continue;
+        const double ratio = std::fabs(Q(j, cc)) / vn1[cc];
+        const double temp = std::fmax(0.0, (1.0 + ratio) * (1.0 - ratio));
+        const double scaled = vn1[cc] / vn2[cc];
+        if (temp * scaled * scaled <= tol3z) {
+          vn1[cc] = vn2[cc] = j + 1 < k ? Q.col(cc).segment(j + 1, k - j - 1).norm() : 0.0;
+        } else {
+          vn1[cc] *= std::sqrt(temp);
+        }
+      }
       if (full) ++rank;
     }
     return rank;
   }
-  // Z <- Z null(B) from the QR of householderQr (its numerical rank `rank`); returns rank.
-  int nullspaceUpdate(int rank, int k, bool z_was_identity) {
-    MatMap Zm = Z.map();
-    const MatMap Q = qr.map();
-    // Z <- (Z H_0 H_1 ... H_{rank-1})(:, rank:k) (compact WY): the trailing k - rank columns of
-    // Z Q span N_i; only they are formed, into the leading columns.
-    applyReflectorsRight(Zm, nv, k, Q, tau, rank, lsq->wy, rank, true, z_was_identity);
+  // Z <- Z null(B) from the QR of householderQr (its numerical rank `rank`); returns rank. The
+  // new factor of the product form: the trailing k - rank columns of Z H_0 ... H_{rank-1} span N_i.
+  int nullspaceUpdate(int rank, int k) {
+    if (rank > 0) {
+      NullFactor& f = fac[nfac_++];
+      f.k = k;
+      f.r = rank;
+      wyFactors(qr.map(), tau, k, rank, rank, f.V.map(), lsq->wy.T.map(), f.U.map());
+    }
     return rank;
   }
+
 };
 
 }  // namespace detail
@@ -706,6 +1023,14 @@ class HqpT {
     detail::allocateFilled(wy_T_, 0.0, NV, NV);
     detail::allocateFilled(wy_U_, 0.0, NV, NV);
     detail::allocateFilled(wy_W_, 0.0, kWyRows, NV);
+    for (int f = 0; f < kNumFactors; ++f) {
+      detail::allocateFilled(fac_V_[std::size_t(f)], 0.0, NV, kMaxEq);
+      detail::allocateFilled(fac_U_[std::size_t(f)], 0.0, kMaxEq, NV);
+      fac_[std::size_t(f)].V = detail::viewOf(fac_V_[std::size_t(f)]);
+      fac_[std::size_t(f)].U = detail::viewOf(fac_U_[std::size_t(f)]);
+    }
+    core_.fac = fac_.data();
+    core_.in_qp = in_qp_.data();
     lsq_.wy = {detail::viewOf(wy_V_), detail::viewOf(wy_T_), detail::viewOf(wy_U_), detail::viewOf(wy_W_)};
     {
       double* p = hot_vec_.data();
@@ -729,6 +1054,12 @@ class HqpT {
       core_.ehot = take(NV);
       core_.rd = take(NV + kHotRows);
       core_.ab = take(NV);
+      core_.xnew = take(NV);
+      core_.dnew = take(kMaxIneq);
+      core_.prow = take(NV);
+      core_.zy = take(NV);
+      core_.tvec = take(kMaxEq);
+      core_.qr_norms = take(2 * kMaxEq);
     }
     core_.lsq = &lsq_;
     core_.Mw = detail::viewOf(hot_M_);
@@ -787,8 +1118,12 @@ class HqpT {
   int totalIterations() const { return core_.total_iterations_; }
   /// Levels of the last solve() that the hot start solved (HqpSettings::hot_start).
   int hotLevels() const { return core_.hot_levels_; }
-  /// Orthonormal basis of the null space after the last solved level (first nullspaceDim() columns).
-  auto nullspaceBasis() const { return Z_.leftCols(core_.k_); }
+  /// Orthonormal basis of the null space after the last solved level (first nullspaceDim()
+  /// columns), formed from the product form on the first call after a solve.
+  auto nullspaceBasis() {
+    core_.ensureZ();
+    return Z_.leftCols(core_.k_);
+  }
   int nullspaceDim() const { return core_.k_; }
 
  private:
@@ -827,7 +1162,7 @@ class HqpT {
   // hot start workspace (working_set_lsq.hpp); kHotVec: the sizes taken from hot_vec_ in the
   // constructor, in its order
   static constexpr int kHotVec = 2 * NV + kHotRows + 2 * (NV + kHotRows) + 1 + (kHotRows + NV) + NV + kHotRows +
-                                 3 * NV + (NV + kHotRows) + NV;
+                                 3 * NV + (NV + kHotRows) + NV + NV + kMaxIneq + NV + NV + kMaxEq + 2 * kMaxEq;
   Mat<kHotRows, NV, Dyn> hot_M_, hot_MQ_;
   Mat<NV, NV, Dyn> hot_NT_;
   Mat<kHotRows + NV, NV, Dyn> hot_S_;
@@ -836,6 +1171,12 @@ class HqpT {
   static constexpr int kWyRows = std::max(NV, kHotRows);
   Mat<NV, NV, Dyn> wy_V_, wy_T_, wy_U_;
   Mat<kWyRows, NV, Dyn> wy_W_;  // compact WY products (working_set_lsq.hpp)
+  // product form of Z: one factor per level but the last (HqpCore::NullFactor)
+  static constexpr int kNumFactors = std::max(1, kNumLevels - 1);
+  std::array<Mat<NV, kMaxEq, Dyn>, static_cast<std::size_t>(kNumFactors)> fac_V_;
+  std::array<Mat<kMaxEq, NV, Dyn>, static_cast<std::size_t>(kNumFactors)> fac_U_;
+  std::array<detail::HqpCore::NullFactor, static_cast<std::size_t>(kNumFactors)> fac_{};
+  std::array<signed char, static_cast<std::size_t>(kSumIneq + NV)> in_qp_{};
   std::array<int, static_cast<std::size_t>(NV + kQpRows)> hot_idx_{};
   std::array<Side, static_cast<std::size_t>(NV + kQpRows + NV)> hot_side_{};
   detail::WorkingSetLsq lsq_;

@@ -68,57 +68,39 @@ inline void solveRegularizedTriangular(MatMap a, int n, double se, double* c, do
     d[j] = 0.0;
   }
   for (int j = 0; j < n; ++j) {
-    double* v = &a(n, j);  // rows n..n+j of column j: the part the reflector eliminates
-    double tail = 0.0;
-    for (int i = 0; i <= j; ++i) tail += v[i] * v[i];
+    VecMap v = vmap(&a(n, j), j + 1);  // rows n..n+j of column j: the part the reflector eliminates
+    const double tail = v.squaredNorm();
     if (!(tail > std::numeric_limits<double>::min())) continue;  // nothing below the diagonal
     const double x0 = a(j, j);
     double beta = std::sqrt(x0 * x0 + tail);
     if (x0 >= 0.0) beta = -beta;
     const double inv = 1.0 / (x0 - beta), tau = (beta - x0) / beta;
-    for (int i = 0; i <= j; ++i) v[i] *= inv;  // the reflector [1; v]
+    v *= inv;  // the reflector [1; v]
     a(j, j) = beta;
     for (int col = j + 1; col < n; ++col) {
-      double* w = &a(n, col);
-      double t = a(j, col);
-      for (int i = 0; i <= j; ++i) t += v[i] * w[i];
-      t *= tau;
+      VecMap w = vmap(&a(n, col), j + 1);
+      const double t = tau * (a(j, col) + v.dot(w));
       a(j, col) -= t;
-      for (int i = 0; i <= j; ++i) w[i] -= t * v[i];
+      w -= t * v;
     }
-    double t = c[j];
-    for (int i = 0; i <= j; ++i) t += v[i] * d[i];
-    t *= tau;
+    VecMap dv = vmap(d, j + 1);
+    const double t = tau * (c[j] + v.dot(dv));
     c[j] -= t;
-    for (int i = 0; i <= j; ++i) d[i] -= t * v[i];
+    dv -= t * v;
   }
   VecMap cv = vmap(c, n);
   a.topLeftCorner(n, n).triangularView<Eigen::Upper>().solveInPlace(cv);
 }
 
-/// X <- X H_0 H_1 ... H_{r-1} for the reflectors of householderQrInPlace (n x r block of qr;
-/// H_j = I - tau_j v_j v_j^T) in the compact WY form H_0 ... H_{r-1} = I - V T V^T (T upper
-/// triangular, Schreiber & Van Loan 1989): matrix products instead of r rank-one updates.
-/// Only the columns from `first` on are formed (and moved to the front when shift is true:
-/// X(:, 0 : n - first) = (X Q)(:, first : n)); x_identity: X is the identity on entry (rows == n).
-/// Workspaces (capacity at least): V n x r, T r x r, U r x n, W rows x r.
+/// Workspaces of applyReflectorsRight (capacity at least): V n x r, T r x r, U r x n, W rows x r.
 struct WyWorkspace {
   MatView V, T, U, W;
 };
-inline void applyReflectorsRight(MatMap X, int rows, int n, const MatMap& qr, const double* tau, int r,
-                                 const WyWorkspace& ws, int first = 0, bool shift = false, bool x_identity = false) {
-  MatMap V = ws.V.map(), T = ws.T.map(), U = ws.U.map(), W = ws.W.map();
-  const int nc = n - first;
-  if (r == 0 || rows == 0) {
-    if (x_identity) {
-      X.topLeftCorner(n, n).setIdentity();
-      return;  // first = 0 when r = 0
-    }
-    if (shift && first > 0) {
-      for (int j = 0; j < nc; ++j) X.col(j).head(rows) = X.col(j + first).head(rows);
-    }
-    return;
-  }
+/// The compact WY factors of H_0 ... H_{r-1} = I - V T V^T (reflectors of householderQrInPlace,
+/// n x r block of qr): V (n x r, unit lower trapezoidal), T (r x r upper triangular) and
+/// U = T V(first:n, :)^T (r x (n - first)), so that (X H_0 ... H_{r-1})(:, first:n) =
+/// X(:, first:n) - (X V) U.
+inline void wyFactors(const MatMap& qr, const double* tau, int n, int r, int first, MatMap V, MatMap T, MatMap U) {
   for (int j = 0; j < r; ++j) {
     V.col(j).head(j).setZero();
     V(j, j) = 1.0;
@@ -133,9 +115,32 @@ inline void applyReflectorsRight(MatMap X, int rows, int n, const MatMap& qr, co
     T.col(j).head(j).noalias() = T.topLeftCorner(j, j).triangularView<Eigen::Upper>() * s;
     T.col(j).head(j) *= -tau[j];
   }
-  // U = T V(first:n, :)^T  (r x nc)
+  // U = T V(first:n, :)^T  (r x (n - first))
+  U.topLeftCorner(r, n - first).noalias() =
+      T.topLeftCorner(r, r).triangularView<Eigen::Upper>() * V.block(first, 0, n - first, r).transpose();
+}
+
+/// X <- X H_0 H_1 ... H_{r-1} for the reflectors of householderQrInPlace (n x r block of qr;
+/// H_j = I - tau_j v_j v_j^T) in the compact WY form H_0 ... H_{r-1} = I - V T V^T (T upper
+/// triangular, Schreiber & Van Loan 1989): matrix products instead of r rank-one updates.
+/// Only the columns from `first` on are formed (and moved to the front when shift is true:
+/// X(:, 0 : n - first) = (X Q)(:, first : n)); x_identity: X is the identity on entry (rows == n).
+inline void applyReflectorsRight(MatMap X, int rows, int n, const MatMap& qr, const double* tau, int r,
+                                 const WyWorkspace& ws, int first = 0, bool shift = false, bool x_identity = false) {
+  MatMap V = ws.V.map(), T = ws.T.map(), U = ws.U.map(), W = ws.W.map();
+  const int nc = n - first;
+  if (r == 0 || rows == 0) {
+    if (x_identity) {
+      X.topLeftCorner(n, n).setIdentity();
+      return;  // first = 0 when r = 0
+    }
+    if (shift && first > 0) {
+      for (int j = 0; j < nc; ++j) X.col(j).head(rows) = X.col(j + first).head(rows);
+    }
+    return;
+  }
+  wyFactors(qr, tau, n, r, first, V, T, U);
   auto Ub = U.topLeftCorner(r, nc);
-  Ub.noalias() = T.topLeftCorner(r, r).triangularView<Eigen::Upper>() * V.block(first, 0, nc, r).transpose();
   if (x_identity) {  // (I - V T V^T)(:, first:n) = I(:, first:n) - V U
     const int dst = shift ? 0 : first;
     X.block(0, dst, n, nc).noalias() = -V.topLeftCorner(n, r) * Ub;
@@ -187,8 +192,12 @@ struct WorkingSetLsq {
     // m' = m - M_fixed z_fixed, e' = e - N_fixed^T z_fixed
     VecMap r = vmap(rhs, rows);
     r = Eigen::Map<const Eigen::VectorXd>(m, rows);
-    r.noalias() -= M.topLeftCorner(rows, k) * vmap(z, k);  // the free entries of z are zero on entry
-    for (int c = 0; c < nf; ++c) MQm.col(c).head(rows) = M.col(free_idx[c]).head(rows);
+    // the task's LQ form given (see below): M_F = M is not copied
+    const bool shared = lq.rows == rows && q == 0 && nf == k && rows < nf;
+    if (nf < k) r.noalias() -= M.topLeftCorner(rows, k) * vmap(z, k);  // the free entries of z are zero on entry
+    if (!shared) {
+      for (int c = 0; c < nf; ++c) MQm.col(c).head(rows) = M.col(free_idx[c]).head(rows);
+    }
     for (int a = 0; a < q; ++a) {
       double ea = e[a];
       for (int c = 0; c < nf; ++c) Nm(c, a) = normal(a, free_idx[c]);
@@ -232,7 +241,6 @@ struct WorkingSetLsq {
       } else {
         // LQ form: P^T Pi = Q_T [R_T; 0] (QR of the ny x rows matrix P^T; Pi = I, or the caller's
         // pivoted QR), P = Pi [L 0] Q_T^T with L = R_T^T
-        const bool shared = lq.rows == rows && q == 0 && nf == k;
         const MatMap Tq = shared ? lq.qr.map() : Tm;
         const double* tq = shared ? lq.tau : tau_t;
         if (!shared) {

@@ -353,17 +353,20 @@ TEST(Hqp, HotStartRepairsOneWorkingSetChange) {
 }
 
 // Three variables, level 0: the equality x2 = 0 (so Z != I below it) and the row x0 + x1 >= 0;
-// the hard bound x1 <= 0.5; level 1: the tasks x0 = t, x1 = s. At level 1 the row and the bound
-// are hard rows of the null space that the hot start keeps out of its level QP while they are
-// inactive (checked on xi) and adds when violated.
+// the hard bound x1 <= 0.5; level 1: the tasks x0 = t, x1 = s and a soft row x0 - x1 <= 10 that
+// never binds (an own row of the level QP, which the inserted hard rows move down). At level 1
+// the row and the bound are hard rows of the null space that the hot start keeps out of its level
+// QP while they are inactive (checked on xi) and adds when violated.
 namespace {
-using HardRowsBelowAnEquality = Hqp<3, Level<1, 1>, Level<2, 0>>;
+using HardRowsBelowAnEquality = Hqp<3, Level<1, 1>, Level<2, 1>>;
 void setHardRowsBelowAnEquality(HardRowsBelowAnEquality& h) {
   h.level<0>().A << 0.0, 0.0, 1.0;
   h.level<0>().b << 0.0;
   h.level<0>().D << 1.0, 1.0, 0.0;
   h.level<0>().lo << 0.0;
   h.level<1>().A << 1.0, 0.0, 0.0, 0.0, 1.0, 0.0;
+  h.level<1>().D << 1.0, -1.0, 0.0;
+  h.level<1>().hi << 10.0;
   h.ub(1) = 0.5;
 }
 }  // namespace

@@ -439,7 +439,7 @@ class HqpCore {
   }
   // Lazy hard rows: copies hard row `key` unprojected into row `at` of C (nv entries; row_id[at] =
   // key): a row of D_j, or the unit row e_v of a bound row (keys sum_ineq + v). False for a bound
-  // row without a finite bound or an all-zero row (never in a level QP).
+  // row without a finite bound (never in a level QP; keepHardRow drops all-zero rows).
   bool gatherRow(int key, int at) {
     MatMap Cm = qp->C.map();
     if (key < sum_ineq) {

@@ -259,6 +259,46 @@ TEST(Hqp, WarmStartGivesColdSolution) {
   }
 }
 
+// The hot start on problems with all-zero (padding) task and inequality rows, some of them
+// infeasible padding rows that the slacks absorb: the zero rows of A_i are left out of A_i Z, and
+// the hot start solves on the compacted rows; it gives the cold solution along slowly varying
+// sequences.
+TEST(Hqp, HotStartWithPaddingRowsGivesColdSolution) {
+  std::mt19937 rng(spwbc::test::kSeed + 53);
+  std::normal_distribution<double> nd(0.0, 1e-3);
+  static H3 warm, cold;
+  spwbc::test::WorstError worst("Hqp |xi_hot - xi_cold| (padding rows)");
+  long hot_levels = 0, levels = 0, padded = 0;
+  for (int seq = 0; seq < 100; ++seq) {
+    randomHqp(cold, rng, {false, true, false});
+    padded += (cold.level<0>().A.rowwise().norm().array() == 0.0).count() +
+              (cold.level<1>().A.rowwise().norm().array() == 0.0).count();
+    warm.reset();
+    for (int step = 0; step < 10; ++step) {
+      if (step > 0) {
+        for (int i = 0; i < 4; ++i) {
+          if (cold.level<0>().A.row(i).norm() > 0.0) cold.level<0>().b(i) += nd(rng);
+        }
+        cold.level<0>().lo.array() += nd(rng);
+      }
+      copyProblem(warm, cold);
+      ASSERT_EQ(cold.solve(false), QpStatus::Optimal);
+      ASSERT_EQ(warm.solve(true), QpStatus::Optimal);
+      if (step > 0) {
+        hot_levels += warm.hotLevels();
+        levels += H3::kNumLevels;
+      }
+      worst.add((warm.solution() - cold.solution()).norm());
+    }
+  }
+  EXPECT_GT(padded, 50);  // the sequences do have padding task rows at levels 0 and 1
+  EXPECT_GT(hot_levels, levels / 2);
+  // measured 8.7e-9 (6.6e-9 with the zero rows kept in A_i Z): directions that only eps = 1e-8
+  // fixes, whose tails move with any change of rounding (as in WarmStartGivesColdSolution)
+  EXPECT_LT(worst.value(), 3e-8);
+  std::printf("[ info     ] padding rows: %ld zero task rows, hot levels %ld of %ld\n", padded, hot_levels, levels);
+}
+
 TEST(Hqp, HotStartReleasesASoftRowThatNoLongerBinds) {
   // Regression (found in review): one soft row 10 z >= lo. At lo = 1 the row binds with a positive
   // slack and stays in the working set; at lo = -1, -10, -100 it no longer binds (the optimum is

@@ -204,6 +204,36 @@ TEST(Hqp, HierarchyProperties) {
   }
 }
 
+namespace {
+struct SequenceCounts {
+  long it_warm = 0, it_cold = 0, hot_levels = 0, levels = 0;  ///< after the first step of each sequence
+};
+// 100 sequences of 10 slowly varying problems, as in a control loop: `make(cold)` sets a new one,
+// `step(cold)` moves it; each solved cold and warm (warm.settings decide how), the distance of the
+// two solutions into worst.
+template <class Make, class Step>
+void warmColdSequences(H3& warm, H3& cold, Make&& make, Step&& step, spwbc::test::WorstError& worst,
+                       SequenceCounts& n) {
+  for (int seq = 0; seq < 100; ++seq) {
+    make(cold);
+    warm.reset();
+    for (int s = 0; s < 10; ++s) {
+      if (s > 0) step(cold);
+      copyProblem(warm, cold);
+      ASSERT_EQ(cold.solve(false), QpStatus::Optimal);
+      ASSERT_EQ(warm.solve(true), QpStatus::Optimal);
+      if (s > 0) {
+        n.it_warm += warm.totalIterations();
+        n.it_cold += cold.totalIterations();
+        n.hot_levels += warm.hotLevels();
+        n.levels += H3::kNumLevels;
+      }
+      worst.add((warm.solution() - cold.solution()).norm());
+    }
+  }
+}
+}  // namespace
+
 // Warm starts along slowly varying sequences give the cold solution: the active-set warm start
 // (hot_start = false) and the hot start (working_set_lsq.hpp), which solves each level on the
 // previous working set by another factorisation and keeps it only if it is optimal.
@@ -213,7 +243,7 @@ TEST(Hqp, WarmStartGivesColdSolution) {
     double eps, ftol, bound;
     const char* name;
   };
-  // bounds 3-14x the measured worst (6.3e-10, 3.7e-10, 2.9e-12); these tails move by several times
+  // bounds 1.6-17x the measured worst (6.3e-10, 6.3e-10, 2.9e-12); these tails move by several times
   // with any change of rounding (eps-only directions), the bulk does not (median 1e-11)
   for (const Case c : {Case{false, 1e-8, 1e-9, 3e-9, "Hqp |xi_warm - xi_cold| (active-set warm start)"},
                        Case{true, 1e-8, 1e-9, 1e-9, "Hqp |xi_hot - xi_cold| (hot start, eps 1e-8)"},
@@ -225,37 +255,27 @@ TEST(Hqp, WarmStartGivesColdSolution) {
     warm.settings.qp.feasibility_tol = cold.settings.qp.feasibility_tol = c.ftol;
     warm.settings.regularization = cold.settings.regularization = c.eps;
     spwbc::test::WorstError worst(c.name);
-    long it_warm = 0, it_cold = 0, hot_levels = 0, levels = 0;
-    for (int seq = 0; seq < 100; ++seq) {
-      randomHqp(cold, rng, {});
-      cold.settings.regularization = c.eps;
-      warm.reset();
-      for (int step = 0; step < 10; ++step) {
-        if (step > 0) {  // slowly varying problem, as in a control loop
-          cold.level<0>().b += Eigen::VectorXd::NullaryExpr(4, [&] { return nd(rng); });
-          cold.level<1>().b += Eigen::VectorXd::NullaryExpr(3, [&] { return nd(rng); });
-          cold.level<0>().lo.array() += nd(rng);
-        }
-        copyProblem(warm, cold);
-        ASSERT_EQ(cold.solve(false), QpStatus::Optimal);
-        ASSERT_EQ(warm.solve(true), QpStatus::Optimal);
-        if (step > 0) {
-          it_warm += warm.totalIterations();
-          it_cold += cold.totalIterations();
-          hot_levels += warm.hotLevels();
-          levels += H3::kNumLevels;
-        }
-        worst.add((warm.solution() - cold.solution()).norm());
-      }
-    }
+    SequenceCounts n;
+    ASSERT_NO_FATAL_FAILURE(warmColdSequences(
+        warm, cold,
+        [&](H3& h) {
+          randomHqp(h, rng, {});
+          h.settings.regularization = c.eps;
+        },
+        [&](H3& h) {
+          h.level<0>().b += Eigen::VectorXd::NullaryExpr(4, [&] { return nd(rng); });
+          h.level<1>().b += Eigen::VectorXd::NullaryExpr(3, [&] { return nd(rng); });
+          h.level<0>().lo.array() += nd(rng);
+        },
+        worst, n));
     EXPECT_LT(worst.value(), c.bound);
     if (c.hot) {
-      EXPECT_GT(hot_levels, levels / 2);  // the hot start does the work on most levels
+      EXPECT_GT(n.hot_levels, n.levels / 2);  // the hot start does the work on most levels
     } else {
-      EXPECT_EQ(hot_levels, 0);
+      EXPECT_EQ(n.hot_levels, 0);
     }
     std::printf("[ info     ] %s: active-set changes after the first step: cold %ld, warm %ld; hot levels %ld of %ld\n",
-                c.name, it_cold, it_warm, hot_levels, levels);
+                c.name, n.it_cold, n.it_warm, n.hot_levels, n.levels);
   }
 }
 
@@ -268,35 +288,28 @@ TEST(Hqp, HotStartWithPaddingRowsGivesColdSolution) {
   std::normal_distribution<double> nd(0.0, 1e-3);
   static H3 warm, cold;
   spwbc::test::WorstError worst("Hqp |xi_hot - xi_cold| (padding rows)");
-  long hot_levels = 0, levels = 0, padded = 0;
-  for (int seq = 0; seq < 100; ++seq) {
-    randomHqp(cold, rng, {false, true, false});
-    padded += (cold.level<0>().A.rowwise().norm().array() == 0.0).count() +
-              (cold.level<1>().A.rowwise().norm().array() == 0.0).count();
-    warm.reset();
-    for (int step = 0; step < 10; ++step) {
-      if (step > 0) {
+  SequenceCounts n;
+  long padded = 0;
+  ASSERT_NO_FATAL_FAILURE(warmColdSequences(
+      warm, cold,
+      [&](H3& h) {
+        randomHqp(h, rng, {false, true, false});
+        padded += (h.level<0>().A.rowwise().norm().array() == 0.0).count() +
+                  (h.level<1>().A.rowwise().norm().array() == 0.0).count();
+      },
+      [&](H3& h) {
         for (int i = 0; i < 4; ++i) {
-          if (cold.level<0>().A.row(i).norm() > 0.0) cold.level<0>().b(i) += nd(rng);
+          if (h.level<0>().A.row(i).norm() > 0.0) h.level<0>().b(i) += nd(rng);
         }
-        cold.level<0>().lo.array() += nd(rng);
-      }
-      copyProblem(warm, cold);
-      ASSERT_EQ(cold.solve(false), QpStatus::Optimal);
-      ASSERT_EQ(warm.solve(true), QpStatus::Optimal);
-      if (step > 0) {
-        hot_levels += warm.hotLevels();
-        levels += H3::kNumLevels;
-      }
-      worst.add((warm.solution() - cold.solution()).norm());
-    }
-  }
+        h.level<0>().lo.array() += nd(rng);
+      },
+      worst, n));
   EXPECT_GT(padded, 50);  // the sequences do have padding task rows at levels 0 and 1
-  EXPECT_GT(hot_levels, levels / 2);
+  EXPECT_GT(n.hot_levels, n.levels / 2);
   // measured 8.7e-9 (6.6e-9 with the zero rows kept in A_i Z): directions that only eps = 1e-8
   // fixes, whose tails move with any change of rounding (as in WarmStartGivesColdSolution)
   EXPECT_LT(worst.value(), 3e-8);
-  std::printf("[ info     ] padding rows: %ld zero task rows, hot levels %ld of %ld\n", padded, hot_levels, levels);
+  std::printf("[ info     ] padding rows: %ld zero task rows, hot levels %ld of %ld\n", padded, n.hot_levels, n.levels);
 }
 
 TEST(Hqp, HotStartReleasesASoftRowThatNoLongerBinds) {

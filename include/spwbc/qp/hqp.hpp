@@ -437,20 +437,29 @@ class HqpCore {
     while (key >= levels[j].row_offset + levels[j].mi) ++j;
     return levels[j];
   }
-  // Lazy hard rows: copies hard row `key` unprojected into row `at` of C (nv entries; row_id[at] =
-  // key): a row of D_j, or the unit row e_v of a bound row (keys sum_ineq + v). False for a bound
-  // row without a finite bound (never in a level QP; keepHardRow drops all-zero rows).
-  bool gatherRow(int key, int at) {
-    MatMap Cm = qp->C.map();
+  // Hard row `key` unprojected into dst (nv entries, stride apart): a row of D_j, or the unit row
+  // e_v of a bound row (keys sum_ineq + v).
+  void copyHardRow(int key, double* dst, int stride) const {
+    Eigen::Map<Eigen::RowVectorXd, 0, Eigen::InnerStride<>> d(dst, nv, Eigen::InnerStride<>(stride));
     if (key < sum_ineq) {
       const HqpLevelView& lv = rowLevel(key);
-      Cm.row(at).head(nv) = lv.D.map().row(key - lv.row_offset);
+      d = lv.D.map().row(key - lv.row_offset);
     } else {
-      const int v = key - sum_ineq;
-      if (lb[v] == -kInf && ub[v] == kInf) return false;
-      Cm.row(at).head(nv).setZero();
-      Cm(at, v) = 1.0;
+      d.setZero();
+      d(key - sum_ineq) = 1.0;
     }
+  }
+  // ||row Z|| of hard row `key` (projected in prow).
+  double projectedNorm(int key) {
+    copyHardRow(key, prow, 1);
+    projectInPlace(prow, 1, 1);
+    return vmap(prow, k_).norm();
+  }
+  // Lazy hard rows: copies hard row `key` unprojected into row `at` of C (row_id[at] = key). False
+  // for a bound row without a finite bound (never in a level QP; keepHardRow drops all-zero rows).
+  bool gatherRow(int key, int at) {
+    if (key >= sum_ineq && lb[key - sum_ineq] == -kInf && ub[key - sum_ineq] == kInf) return false;
+    copyHardRow(key, &qp->C.map()(at, 0), qp->C.stride);
     row_id[at] = key;
     return true;
   }
@@ -468,14 +477,14 @@ class HqpCore {
     return (bound - val) / nrm > ftol * std::fmax(1.0, std::fabs(bound) / nrm);
   }
   // Lazy hard rows (solveLevel): the hard rows of the levels above level I and the bound rows that
-  // are not in the level QP, checked at the hot start's step z (k entries) by the test the level
+  // are not in the level QP, checked at the hot start's step z (k_ entries) by the test the level
   // QP's rows get (hotAttempt): row value D_j (xi* + Z z) - D_j xi* against the interval shifted by
   // the frozen slack and widened to contain 0, scaled by the projected norm ||D_j Z||. Only a row
   // outside its interval is projected (for that norm); rows constant on the null space are not in
   // the level QP and are skipped, as appendHardRowsCompact skips them. Returns the number of
   // violated rows, the most violated one (scaled violation) in `best`; -1 on a non-finite value.
   // Leaves xi* + Z z in xnew.
-  int lazyViolations(int I, int k, double* z, HotChange& best) {
+  int lazyViolations(int I, double* z, HotChange& best) {
     const VecMap xv = vmap(xi, nv);
     VecMap xn = vmap(xnew, nv);
     xn = xv;
@@ -512,12 +521,7 @@ class HqpCore {
         if (!std::isfinite(val)) return -1;
         if (!(lo - val > 0.0) && !(val - hi > 0.0)) continue;  // inside: no norm needed
         const double full = Dm.row(t).norm();
-        double proj = full;
-        if (!z_identity_) {
-          vmap(prow, nv) = Dm.row(t).transpose();
-          projectInPlace(prow, 1, 1);
-          proj = vmap(prow, k).norm();
-        }
+        const double proj = z_identity_ ? full : projectedNorm(lv.row_offset + t);
         if (!(full > 0.0) || !(proj > settings->zero_row_tol * full)) continue;  // constant row
         check(lv.row_offset + t, val, lo, hi, proj);
       }
@@ -529,15 +533,7 @@ class HqpCore {
         const double val = xn[v] - xi[v];
         if (!std::isfinite(val)) return -1;
         if (!(lo - val > 0.0) && !(val - hi > 0.0)) continue;
-        double nrm = 0.0;  // ||Z(v,:)||
-        if (zCurrent()) {
-          nrm = Z.map().row(v).head(k).norm();
-        } else {
-          std::fill_n(prow, nv, 0.0);
-          prow[v] = 1.0;
-          projectInPlace(prow, 1, 1);
-          nrm = vmap(prow, k).norm();
-        }
+        const double nrm = projectedNorm(sum_ineq + v);  // ||Z(v,:)||
         if (!(nrm > settings->zero_row_tol)) continue;  // fixed by equalities: not a bound row
         check(sum_ineq + v, val, lo, hi, nrm);
       }
@@ -894,7 +890,7 @@ class HqpCore {
     // is an `add` candidate like a violated row of the QP.
     if (lazy_) {
       HotChange lz;
-      const int n = lazyViolations(level_, k, zhot, lz);
+      const int n = lazyViolations(level_, zhot, lz);
       if (n < 0) return false;
       if (n > 0) {
         consider(add, lz.kind, lz.index, lz.side, lz.score);

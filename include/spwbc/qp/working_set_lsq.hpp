@@ -122,37 +122,16 @@ inline void wyFactors(const MatMap& qr, const double* tau, int n, int r, int fir
 
 /// X <- X H_0 H_1 ... H_{r-1} for the reflectors of householderQrInPlace (n x r block of qr;
 /// H_j = I - tau_j v_j v_j^T) in the compact WY form H_0 ... H_{r-1} = I - V T V^T (T upper
-/// triangular, Schreiber & Van Loan 1989): matrix products instead of r rank-one updates.
-/// Only the columns from `first` on are formed (and moved to the front when shift is true:
-/// X(:, 0 : n - first) = (X Q)(:, first : n)); x_identity: X is the identity on entry (rows == n).
+/// triangular, Schreiber & Van Loan 1989): matrix products instead of r rank-one updates
+/// (X rows x n).
 inline void applyReflectorsRight(MatMap X, int rows, int n, const MatMap& qr, const double* tau, int r,
-                                 const WyWorkspace& ws, int first = 0, bool shift = false, bool x_identity = false) {
+                                 const WyWorkspace& ws) {
+  if (r == 0 || rows == 0) return;
   MatMap V = ws.V.map(), T = ws.T.map(), U = ws.U.map(), W = ws.W.map();
-  const int nc = n - first;
-  if (r == 0 || rows == 0) {
-    if (x_identity) {
-      X.topLeftCorner(n, n).setIdentity();
-      return;  // first = 0 when r = 0
-    }
-    if (shift && first > 0) {
-      for (int j = 0; j < nc; ++j) X.col(j).head(rows) = X.col(j + first).head(rows);
-    }
-    return;
-  }
-  wyFactors(qr, tau, n, r, first, V, T, U);
-  auto Ub = U.topLeftCorner(r, nc);
-  if (x_identity) {  // (I - V T V^T)(:, first:n) = I(:, first:n) - V U
-    const int dst = shift ? 0 : first;
-    X.block(0, dst, n, nc).noalias() = -V.topLeftCorner(n, r) * Ub;
-    for (int j = 0; j < nc; ++j) X(first + j, dst + j) += 1.0;
-    return;
-  }
+  wyFactors(qr, tau, n, r, 0, V, T, U);
   auto Wb = W.topLeftCorner(rows, r);
   Wb.noalias() = X.topLeftCorner(rows, n) * V.topLeftCorner(n, r);
-  X.block(0, first, rows, nc).noalias() -= Wb * Ub;
-  if (shift && first > 0) {
-    for (int j = 0; j < nc; ++j) X.col(j).head(rows) = X.col(j + first).head(rows);
-  }
+  X.topLeftCorner(rows, n).noalias() -= Wb * U.topLeftCorner(r, n);
 }
 
 /// A pivoted QR of the task's transpose computed by the caller, P^T Pi = Q_T R_T (reflectors

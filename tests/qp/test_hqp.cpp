@@ -312,6 +312,49 @@ TEST(Hqp, HotStartWithPaddingRowsGivesColdSolution) {
   std::printf("[ info     ] padding rows: %ld zero task rows, hot levels %ld of %ld\n", padded, n.hot_levels, n.levels);
 }
 
+// A middle level whose task rows are all zero (its objective is a constant) and whose
+// inequality rows are real, on a null space of dimension k > 0: the hot start's level QP then has
+// no task row at all (no A_i Z, no pivoted QR, Z unchanged for the level below). Along slowly
+// varying sequences every hot solution agrees with the independent eq. 11 reference.
+TEST(Hqp, HotStartWithAnAllZeroMiddleLevel) {
+  std::mt19937 rng(spwbc::test::kSeed + 54);
+  std::normal_distribution<double> nd(0.0, 1e-3);
+  static H3 h;
+  const double eps = h.settings.regularization;
+  spwbc::test::WorstError worst("Hqp |xi_hot - xi_ref| (all-zero middle level)");
+  long hot_levels = 0, levels = 0, ref_failures = 0;
+  for (int seq = 0; seq < 100; ++seq) {
+    randomHqp(h, rng, {});
+    h.level<1>().A.setZero();
+    h.reset();
+    for (int s = 0; s < 10; ++s) {
+      if (s > 0) {
+        h.level<0>().b += Eigen::VectorXd::NullaryExpr(4, [&] { return nd(rng); });
+        h.level<1>().lo.array() += nd(rng);
+        h.level<1>().hi.array() += nd(rng);
+      }
+      ASSERT_EQ(h.solve(true), QpStatus::Optimal) << "sequence " << seq << " step " << s;
+      ASSERT_GT(h.level<1>().num_variables, 0);
+      EXPECT_EQ(h.level<1>().nullspace_dim, h.level<1>().num_variables);  // no task rows: Z unchanged
+      const auto ref = spwbc::test::referenceHqp(toReference(h), h.lb, h.ub, eps);
+      if (!ref.ok) {
+        ++ref_failures;
+        continue;
+      }
+      worst.add((h.solution() - ref.xi).norm() / std::max(1.0, ref.xi.norm()));
+      if (s > 0) {
+        levels += H3::kNumLevels;
+        hot_levels += h.hotLevels();
+      }
+    }
+  }
+  EXPECT_LT(worst.value(), 4e-10);  // measured 3.9e-11 (the spec is compareWithReference's 1e-8)
+  EXPECT_LE(ref_failures, 10);
+  EXPECT_GT(hot_levels, levels / 2);  // the hot start does the work on most levels
+  std::printf("[ info     ] all-zero middle level: hot levels %ld of %ld, reference failed on %ld\n", hot_levels, levels,
+              ref_failures);
+}
+
 TEST(Hqp, HotStartReleasesASoftRowThatNoLongerBinds) {
   // Regression (found in review): one soft row 10 z >= lo. At lo = 1 the row binds with a positive
   // slack and stays in the working set; at lo = -1, -10, -100 it no longer binds (the optimum is
@@ -454,6 +497,65 @@ TEST(Hqp, HotStartAddsAndDropsHardRowsBelowAnEqualityLevel) {
   EXPECT_LT(diff.value(), 4e-15);  // measured 4.0e-16: the same level QPs, other factorisations
 }
 
+// A repair changes the working set at every defect the check found, at once: two bounds that turn
+// active together (level 0, Z = I: fixed variables), one dropped and one added, two dropped; and
+// two lazy hard rows that turn violated together below an equality level (inserted by one repair).
+// Each call is solved hot with one repair of two changes, gives the analytic optimum
+// x = min(t, 0.5) and the cold solution; with hot_repair_candidates = 1 the same calls fall back.
+using BlockBounds = Hqp<3, Level<3, 0>>;
+using BlockLazy = Hqp<3, Level<1, 2>, Level<2, 0>>;
+TEST(Hqp, HotStartRepairsSeveralDefectsAtOnce) {
+  static BlockBounds hb, cb;
+  static BlockLazy hl, cl;
+  for (BlockBounds* h : {&hb, &cb}) {
+    h->level<0>().A.setIdentity();
+    h->ub.setConstant(0.5);
+  }
+  for (BlockLazy* h : {&hl, &cl}) {
+    h->level<0>().A << 0.0, 0.0, 1.0;  // x2 = 0: Z is a product factor from here on
+    h->level<0>().D << 1.0, 0.0, 0.0, 0.0, 1.0, 0.0;
+    h->level<0>().hi << 0.5, 0.5;  // x0, x1 <= 0.5: hard rows of level 1, not in its QP until violated
+    h->level<1>().A << 1.0, 0.0, 0.0, 0.0, 1.0, 0.0;
+  }
+  spwbc::test::WorstError diff("Hqp |xi_hot - xi_cold| (block repairs)");
+  for (const int candidates : {4, 1}) {
+    hb.settings.hot_repair_candidates = hl.settings.hot_repair_candidates = candidates;
+    hb.reset();
+    hl.reset();
+    int call = 0;
+    // nothing active; two turn active; both dropped; one added; that one dropped and the other added
+    constexpr int kChanges[] = {0, 2, 2, 1, 2};
+    for (const Eigen::Vector2d& t : {Eigen::Vector2d(0.2, 0.2), Eigen::Vector2d(1.0, 1.0), Eigen::Vector2d(0.2, 0.2),
+                                    Eigen::Vector2d(1.0, 0.2), Eigen::Vector2d(0.2, 1.0)}) {
+      hb.level<0>().b << t, 0.0;
+      cb.level<0>().b = hb.level<0>().b;
+      hl.level<1>().b = t;
+      cl.level<1>().b = t;
+      ASSERT_EQ(hb.solve(true), QpStatus::Optimal);
+      ASSERT_EQ(cb.solve(false), QpStatus::Optimal);
+      ASSERT_EQ(hl.solve(true), QpStatus::Optimal);
+      ASSERT_EQ(cl.solve(false), QpStatus::Optimal);
+      const Eigen::Vector3d x(std::min(t(0), 0.5), std::min(t(1), 0.5), 0.0);
+      EXPECT_LT((hb.solution() - x).norm(), 3e-8) << "call " << call;  // eps = 1e-8 shrinks the step
+      EXPECT_LT((hl.solution() - x).norm(), 3e-8) << "call " << call;
+      diff.add((hb.solution() - cb.solution()).norm());
+      diff.add((hl.solution() - cl.solution()).norm());
+      const int changes = kChanges[call];
+      if (call++ == 0) continue;
+      if (candidates >= changes) {
+        EXPECT_EQ(hb.hotLevels(), 1) << "call " << call;
+        EXPECT_EQ(hb.totalIterations(), changes) << "call " << call;
+        EXPECT_EQ(hl.hotLevels(), 2) << "call " << call;
+        EXPECT_EQ(hl.totalIterations(), changes) << "call " << call;
+      } else {
+        EXPECT_EQ(hb.hotLevels(), 0) << "call " << call;  // two defects: the active-set QP's work
+        EXPECT_EQ(hl.hotLevels(), 1) << "call " << call;  // level 0 stays hot
+      }
+    }
+  }
+  EXPECT_LT(diff.value(), 1e-14);
+}
+
 // The basis of the null space after the last solve (formed from the product form of Z on demand):
 // orthonormal, annihilated by the equality rows of the levels that updated it, of the dimension
 // an SVD gives.
@@ -558,19 +660,33 @@ TEST(Hqp, AllZeroLevelsAndFullRankTop) {
   EXPECT_LT((h.solution() - xs).norm(), 1e-6);  // eps = 1e-8 ridge bias only
 }
 
+// The heap-backed storage runs the same algorithm on other buffers: its solutions are checked
+// against the independent eq. 11 reference (reference_hqp.hpp), as the fixed storage's are in
+// HqpRandom.*, and against the fixed storage's (a stride or capacity mix-up shows as a difference).
 TEST(Hqp, DynamicStorageMatchesFixed) {
   std::mt19937 rng(spwbc::test::kSeed + 60);
   auto& h = shared();
   static HqpDynamic<kN, Level<4, 6>, Level<3, 3>, Level<5, 2>> d;
+  const double eps = h.settings.regularization;
   spwbc::test::WorstError worst("Hqp fixed vs dynamic storage");
+  spwbc::test::WorstError worst_ref("Hqp dynamic storage vs reference |xi - xi_ref|");
+  int ref_failures = 0;
   for (int trial = 0; trial < 200; ++trial) {
     randomHqp(h, rng, {});
     copyProblem(d, h);
     ASSERT_EQ(h.solve(), QpStatus::Optimal);
     ASSERT_EQ(d.solve(), QpStatus::Optimal);
     worst.add((h.solution() - d.solution()).norm());
+    const auto ref = spwbc::test::referenceHqp(toReference(d), d.lb, d.ub, eps);
+    if (!ref.ok) {  // the primal reference can cycle on degenerate vertices (counted in HqpRandom.*)
+      ++ref_failures;
+      continue;
+    }
+    worst_ref.add((d.solution() - ref.xi).norm() / std::max(1.0, ref.xi.norm()));
   }
   EXPECT_LT(worst.value(), 1e-9);
+  EXPECT_LT(worst_ref.value(), 1.5e-9);  // measured 1.4e-10 (the spec is compareWithReference's 1e-8)
+  EXPECT_LE(ref_failures, 2);
 }
 
 // Level 0 with inequality rows only leaves xi* != 0 and Z = I: level 1 must bound xi* + z, not z.

@@ -112,14 +112,14 @@ struct HqpSettings {
   /// level QP's KKT check at qp.kkt_tol; otherwise (or with false) the level runs the warm-started
   /// active-set QP.
   bool hot_start = true;
-  /// Working-set changes the hot start may make at one level before it falls back to the
-  /// active-set QP: a failed check that one change repairs (a multiplier of the wrong sign: drop
-  /// that row or bound; a violated row or bound: add it) is solved again with the change.
+  /// Repairs the hot start may make at one level before it falls back to the active-set QP: a
+  /// failed check is repaired by changing the working set at every defect it found at once (a
+  /// multiplier of the wrong sign: drop that row or bound; a violated row or bound: add it, as a
+  /// primal-dual active-set step) and the level is solved again.
   int hot_repairs = 3;
   /// A failed check is repaired only when it finds at most this many wrong-sign multipliers and
-  /// violated rows or bounds together (more usually take more changes than hot_repairs allows,
-  /// and the attempts would only add to the fallback's time).
-  int hot_repair_candidates = 1;
+  /// violated rows or bounds together (more are a different working set: the active-set QP's work).
+  int hot_repair_candidates = 4;
   QpSettings qp;                 ///< settings of every level QP
 };
 
@@ -163,6 +163,15 @@ class HqpCore {
   int k_ = 0;
   int hot_levels_ = 0;
   int hot_changes_ = 0;  ///< working-set changes of the last hotSolve()
+  /// A change of the hot start's working set (hotAttempt): side Inactive drops row / bound
+  /// `index`, otherwise it is added on that side.
+  struct HotChange {
+    enum Kind { None, Row, Bound, Lazy } kind = None;  ///< Lazy: add a hard row not yet in the level QP (its key)
+    int index = -1;
+    Side side = Side::Inactive;
+  };
+  HotChange* changes = nullptr;  ///< the repair of the last failed hotAttempt(): nch_ changes (capacity cap_changes)
+  int nch_ = 0, cap_changes = 0;
   bool z_identity_ = true;
   /// Product form of Z: Z = Q_0(:, r_0:k_0) Q_1(:, r_1:k_1) ... over the null-space updates of
   /// rank r_f > 0 so far (nfac_ of them), each Q_f = I - V_f T_f V_f^T the compact WY form of that
@@ -229,13 +238,6 @@ class HqpCore {
   }
 
  private:
-  /// A change of the hot start's working set (hotAttempt).
-  struct HotChange {
-    enum Kind { None, Row, Bound, Lazy } kind = None;  ///< Lazy: add a hard row not yet in the level QP (its key)
-    int index = -1;
-    Side side = Side::Inactive;
-    double score = 0.0;  ///< negative multiplier / scaled violation of the candidate
-  };
   bool zCurrent() const { return zexplicit_ && zmat_ == nfac_; }
   // X (m rows, column-major at data with outer stride; >= nv columns of capacity) holding
   // X Z_{f0} (k_{f0} columns) <- X Z in its first k_ columns, factor by factor:
@@ -482,9 +484,9 @@ class HqpCore {
   // the frozen slack and widened to contain 0, scaled by the projected norm ||D_j Z||. Only a row
   // outside its interval is projected (for that norm); rows constant on the null space are not in
   // the level QP and are skipped, as appendHardRowsCompact skips them. Returns the number of
-  // violated rows, the most violated one (scaled violation) in `best`; -1 on a non-finite value.
+  // violated rows, each appended to the repair's changes (pushChange); -1 on a non-finite value.
   // Leaves xi* + Z z in xnew.
-  int lazyViolations(int I, double* z, HotChange& best) {
+  int lazyViolations(int I, double* z) {
     const VecMap xv = vmap(xi, nv);
     VecMap xn = vmap(xnew, nv);
     xn = xv;
@@ -499,10 +501,10 @@ class HqpCore {
     auto check = [&](int key, double val, double lo, double hi, double nrm) {
       if (lo > -kInf && belowTol(val, lo, nrm, ftol)) {
         ++count;
-        if (best.kind == HotChange::None || (lo - val) / nrm > best.score) best = {HotChange::Lazy, key, Side::Lower, (lo - val) / nrm};
+        pushChange({HotChange::Lazy, key, Side::Lower});
       } else if (hi < kInf && belowTol(-val, -hi, nrm, ftol)) {
         ++count;
-        if (best.kind == HotChange::None || (val - hi) / nrm > best.score) best = {HotChange::Lazy, key, Side::Upper, (val - hi) / nrm};
+        pushChange({HotChange::Lazy, key, Side::Upper});
       }
     };
     for (int j = 0; j < I; ++j) {
@@ -700,25 +702,27 @@ class HqpCore {
     };
     for (int v = 0; v < k; ++v) fixed_side[v] = finiteSide(z_identity_ ? mine[sum_ineq + v] : Side::Inactive, q.lb[v], q.ub[v]);
     for (int r = 0; r < row; ++r) row_side[r] = finiteSide(mine[row_id[r]], q.lo[r], q.hi[r]);
-    // Solve on the working set; a failed check that one change of the working set can repair
-    // (drop the row or bound with the most negative multiplier, else add the most violated row or
-    // bound on its violated side) is repaired and the level solved again, at most hot_repairs
-    // times. The KKT check alone decides what is accepted.
-    // Each repair is an active-set change: within the level's and the solve's iteration budgets.
-    const int repairs = std::min({settings->hot_repairs, settings->qp.max_iterations,
-                                  settings->max_total_iterations - total_iterations_});
+    // Solve on the working set; a failed check whose defects changes of the working set can repair
+    // (drop each row or bound with a negative multiplier, add each violated row or bound on its
+    // violated side, all at once: a primal-dual active-set step) is repaired and the level solved
+    // again, at most hot_repairs times. The KKT check alone decides what is accepted.
+    // Each change is an active-set change: within the level's and the solve's iteration budgets.
+    const int budget = std::min(settings->qp.max_iterations, settings->max_total_iterations - total_iterations_);
     for (int attempt = 0;; ++attempt) {
-      HotChange ch;
-      if (hotAttempt(k, me, hard_rows, row, ch)) break;
-      if (ch.kind == HotChange::None || attempt >= repairs) return false;
-      if (ch.kind == HotChange::Row) {
-        row_side[ch.index] = ch.side;
-      } else if (ch.kind == HotChange::Bound) {
-        fixed_side[ch.index] = ch.side;
-      } else if (!insertHardRow(ch.index, ch.side, k, hard_rows, row)) {
-        return false;
+      if (hotAttempt(k, me, hard_rows, row)) break;
+      if (nch_ == 0 || attempt >= settings->hot_repairs || hot_changes_ + nch_ > budget) return false;
+      // rows and bounds of this attempt's QP first, then the lazy rows' insertions (which move the
+      // own soft rows down by one each)
+      for (int i = 0; i < nch_; ++i) {
+        const HotChange& ch = changes[i];
+        if (ch.kind == HotChange::Row) row_side[ch.index] = ch.side;
+        if (ch.kind == HotChange::Bound) fixed_side[ch.index] = ch.side;
       }
-      hot_changes_ = attempt + 1;
+      for (int i = 0; i < nch_; ++i) {
+        const HotChange& ch = changes[i];
+        if (ch.kind == HotChange::Lazy && !insertHardRow(ch.index, ch.side, k, hard_rows, row)) return false;
+      }
+      hot_changes_ += nch_;
     }
     storeWorkingSet(mine, row, row_side, fixed_side);  // accepted: the working set stays
     return true;
@@ -747,8 +751,9 @@ class HqpCore {
     return true;
   }
   // One working-set solve of hotSolve() and its KKT check: true if accepted; otherwise false, with
-  // the repairing change of the working set in ch (kind None: not repairable).
-  bool hotAttempt(int k, int me, int hard_rows, int row, HotChange& ch) {
+  // the repairing changes of the working set in changes[0, nch_) (none: not repairable).
+  bool hotAttempt(int k, int me, int hard_rows, int row) {
+    nch_ = 0;
     DenseQpCore& q = *qp;
     const MatMap Cm = q.C.map();
     MatMap Mm = Mw.map();
@@ -767,13 +772,13 @@ class HqpCore {
       const Side s = row_side[r];
       if (s == Side::Inactive) continue;
       if (r < hard_rows) {
-        if (qa >= k) return false;  // more active rows than variables: a dependent working set
+        if (qa >= k) return noRepair();  // more active rows than variables: a dependent working set
         act_row[qa] = r;
         act_side[qa] = s;
         ehot[qa] = s == Side::Lower ? q.lo[r] : -q.hi[r];
         ++qa;
       } else {
-        if (nr >= lsq->cap_r) return false;
+        if (nr >= lsq->cap_r) return noRepair();
         Mm.row(nr).head(k) = Cm.row(r).head(k);
         mvec[nr] = s == Side::Lower ? q.lo[r] : q.hi[r];
         ++nr;
@@ -784,7 +789,7 @@ class HqpCore {
     // row, bound or soft row)
     PivotedLq lq;
     if (qr_rank_ >= 0) lq = {qr, tau, qr_perm, me};
-    if (!lsq->solve(Mm, mvec, nr, k, normal, ehot, qa, free_idx, nf, eps, zhot, uhot, lq)) return false;
+    if (!lsq->solve(Mm, mvec, nr, k, normal, ehot, qa, free_idx, nf, eps, zhot, uhot, lq)) return noRepair();
     // Stationarity: rd = g - N u (g = M^T (M z - m) + eps z), its scale
     // max(1, || |M|^T (|M||z| + |m|) + eps |z| + |N||u| ||_inf), and the bound multipliers.
     const double* g = lsq->gradient();
@@ -812,29 +817,28 @@ class HqpCore {
     // from the active-set QP's, exact signs 1e-6, which is the distance of either to the
     // reference solver). A negative multiplier, however small, is a defect (dropped by a repair);
     // an exact zero satisfies the conditions.
-    // Candidate changes: `drop` (the most negative multiplier), `add` (the most violated row or
-    // bound, violation / ||row||).
-    HotChange drop, add;
+    // Candidate changes, every one of them (pushChange): drops (a negative multiplier) and adds (a
+    // violated row or bound, violation / ||row||).
     int candidates = 0;
-    auto consider = [&candidates](HotChange& best, HotChange::Kind kind, int index, Side side, double score) {
+    auto consider = [this, &candidates](HotChange::Kind kind, int index, Side side) {
       ++candidates;
-      if (best.kind == HotChange::None || score > best.score) best = {kind, index, side, score};
+      pushChange({kind, index, side});
     };
     for (int j = 0; j < k; ++j) {
       if (fixed_side[j] == Side::Inactive) {
-        if (!(std::fabs(rd[j]) <= tol * sc)) return false;              // stationarity: not repairable
+        if (!(std::fabs(rd[j]) <= tol * sc)) return noRepair();  // stationarity: not repairable
       } else {
         const double mu = fixed_side[j] == Side::Lower ? rd[j] : -rd[j];
         if (!(mu >= 0.0)) {                                              // bound multiplier sign
-          if (!(mu <= 0.0)) return false;                                // NaN
-          consider(drop, HotChange::Bound, j, Side::Inactive, -mu);
+          if (!(mu <= 0.0)) return noRepair();  // NaN
+          consider(HotChange::Bound, j, Side::Inactive);
         }
       }
     }
     for (int a = 0; a < qa; ++a) {
       if (!(uhot[a] >= 0.0)) {                                           // row multiplier sign
-        if (!(uhot[a] <= 0.0)) return false;
-        consider(drop, HotChange::Row, act_row[a], Side::Inactive, -uhot[a]);
+        if (!(uhot[a] <= 0.0)) return noRepair();
+        consider(HotChange::Row, act_row[a], Side::Inactive);
       }
     }
     // Primal: inactive rows and bounds feasible to the active-set QP's own stopping rule
@@ -861,48 +865,47 @@ class HqpCore {
       const bool hi_ok = !(hi < kInf) || !below(-val, -hi, nrm);
       const double base = tol * std::fmax(1.0, std::fmax(abs_sum, nrm));
       const Side violated = !lo_ok ? Side::Lower : (!hi_ok ? Side::Upper : Side::Inactive);
-      const double violation = violated == Side::Lower ? (lo - val) / nrm : (val - hi) / nrm;
       if (r < hard_rows) {
         if (violated != Side::Inactive) {
-          if (s != Side::Inactive) return false;  // an active row violated: numerical, not repairable
-          consider(add, HotChange::Row, r, violated, violation);
+          if (s != Side::Inactive) return noRepair();  // an active row violated: numerical, not repairable
+          consider(HotChange::Row, r, violated);
         }
-        if (s == Side::Lower && !(std::fabs(val - lo) <= std::fmax(base, tol * std::fabs(lo)))) return false;
-        if (s == Side::Upper && !(std::fabs(val - hi) <= std::fmax(base, tol * std::fabs(hi)))) return false;
+        if (s == Side::Lower && !(std::fabs(val - lo) <= std::fmax(base, tol * std::fabs(lo)))) return noRepair();
+        if (s == Side::Upper && !(std::fabs(val - hi) <= std::fmax(base, tol * std::fabs(hi)))) return noRepair();
       } else {
-        if (s == Side::Inactive && violated != Side::Inactive) consider(add, HotChange::Row, r, violated, violation);
+        if (s == Side::Inactive && violated != Side::Inactive) consider(HotChange::Row, r, violated);
         // An active soft row's slack is its multiplier (Lower: u = lo - val, Upper: u = val - hi):
         // its sign is required exactly, like the other multipliers. (With the row kept active, a
         // row that no longer binds sits at val - lo = O(eps) on the wrong side, inside any
         // feasibility tolerance, while the optimum can be O(1) away.)
-        if (s == Side::Lower && !(lo - val >= 0.0)) consider(drop, HotChange::Row, r, Side::Inactive, val - lo);
-        if (s == Side::Upper && !(val - hi >= 0.0)) consider(drop, HotChange::Row, r, Side::Inactive, hi - val);
+        if (s == Side::Lower && !(lo - val >= 0.0)) consider(HotChange::Row, r, Side::Inactive);
+        if (s == Side::Upper && !(val - hi >= 0.0)) consider(HotChange::Row, r, Side::Inactive);
       }
     }
     if (z_identity_) {
       for (int v = 0; v < k; ++v) {
         if (fixed_side[v] != Side::Inactive) continue;
-        if (q.lb[v] > -kInf && below(zhot[v], q.lb[v], 1.0)) consider(add, HotChange::Bound, v, Side::Lower, q.lb[v] - zhot[v]);
-        else if (q.ub[v] < kInf && below(-zhot[v], -q.ub[v], 1.0)) consider(add, HotChange::Bound, v, Side::Upper, zhot[v] - q.ub[v]);
+        if (q.lb[v] > -kInf && below(zhot[v], q.lb[v], 1.0)) consider(HotChange::Bound, v, Side::Lower);
+        else if (q.ub[v] < kInf && below(-zhot[v], -q.ub[v], 1.0)) consider(HotChange::Bound, v, Side::Upper);
       }
     }
     // Lazy hard rows (solveLevel): the hard rows not in the level QP, checked on xi; a violated one
     // is an `add` candidate like a violated row of the QP.
     if (lazy_) {
-      HotChange lz;
-      const int n = lazyViolations(level_, zhot, lz);
-      if (n < 0) return false;
-      if (n > 0) {
-        consider(add, lz.kind, lz.index, lz.side, lz.score);
-        candidates += n - 1;
-      }
+      const int n = lazyViolations(level_, zhot);
+      if (n < 0) return noRepair();
+      candidates += n;
     }
-    ch = drop.kind != HotChange::None ? drop : add;
-    if (candidates > settings->hot_repair_candidates) {  // more than one change away: the QP's work
-      ch = HotChange{};
-      return false;
-    }
-    return ch.kind == HotChange::None;
+    if (candidates > settings->hot_repair_candidates || nch_ != candidates) return noRepair();  // the QP's work
+    return candidates == 0;
+  }
+  // hotAttempt's failure that no change of the working set repairs (none is made)
+  bool noRepair() {
+    nch_ = 0;
+    return false;
+  }
+  void pushChange(const HotChange& ch) {
+    if (nch_ < cap_changes) changes[nch_++] = ch;  // (the capacity holds every row and bound)
   }
 
   // Householder QR with column pivoting of B^T (k x me) in qr, all min(k, me) steps (column order
@@ -1064,6 +1067,8 @@ class HqpT {
     core_.act_side = hot_side_.data();
     core_.row_side = hot_side_.data() + NV;
     core_.fixed_side = hot_side_.data() + NV + kQpRows;  // act_side holds <= NV rows (checked)
+    core_.changes = repair_changes_.data();
+    core_.cap_changes = static_cast<int>(repair_changes_.size());
     setupViews(std::make_index_sequence<sizeof...(Levels)>{});
     auto& c = core_;
     c.nv = NV;
@@ -1175,6 +1180,8 @@ class HqpT {
   std::array<signed char, static_cast<std::size_t>(kSumIneq + NV)> in_qp_{};
   std::array<int, static_cast<std::size_t>(NV + kQpRows)> hot_idx_{};
   std::array<Side, static_cast<std::size_t>(NV + kQpRows + NV)> hot_side_{};
+  // a repair's changes: at most every bound, row of the level QP and lazy hard row at once
+  std::array<detail::HqpCore::HotChange, static_cast<std::size_t>(NV + kQpRows + kSumIneq + NV)> repair_changes_{};
   detail::WorkingSetLsq lsq_;
   detail::HqpCore core_;
 };

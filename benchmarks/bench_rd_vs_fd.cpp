@@ -20,7 +20,9 @@
 //           (the default), the active-set warm start (HqpSettings::hot_start = false) and cold;
 //           counters per phase <phase>[_as|_cold]_p50, _p99, _max [µs] and _iters (mean active-set
 //           changes), hot_levels_pct, n and not_optimal; with --dump_hqp=PREFIX every tick's
-//           problem is also written to PREFIX_<robot>_<RD|FD>.txt (tools/hqp_replay.hpp)
+//           problem is also written to PREFIX_<robot>_<RD|FD>.txt (tools/hqp_replay.hpp); with
+//           --replay_passes=1 only the hot-start pass runs (for instruction counts of it alone:
+//           valgrind --tool=callgrind, docs/benchmarks.md), 2 adds the active-set warm start
 // Then prints Table V per robot (sizes from the problem types, JDT, QP time, RD speed-up) beside
 // the paper's figures and writes bench_rd_vs_fd.md / .json in the working directory.
 // Run: ./bench_rd_vs_fd --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
@@ -262,6 +264,7 @@ void replayCase(benchmark::State& st, C& c, const std::vector<examples::Recorded
 }
 
 std::string g_dump_hqp;  // --dump_hqp=PREFIX
+int g_replay_passes = 3;  // --replay_passes=N (1..3): hot start, active-set warm start, cold
 
 template <class C, class D>
 void replayQpCase(benchmark::State& st, C& c, const std::vector<examples::RecordedTick<D>>& rec, const std::string& dump) {
@@ -296,7 +299,7 @@ void replayQpCase(benchmark::State& st, C& c, const std::vector<examples::Record
   };
   for (auto _ : st) {
     double total = 0;
-    for (int pass = 0; pass < kPasses; ++pass) {
+    for (int pass = 0; pass < g_replay_passes; ++pass) {
       setHot(pass == 0);
       for (const auto& t : rec) {
         if (t.ref.mode < 0 || t.ref.mode >= C::NMODES) continue;
@@ -320,7 +323,7 @@ void replayQpCase(benchmark::State& st, C& c, const std::vector<examples::Record
     if (us[0][m].empty()) continue;
     const std::string p = kModeNames[m];
     st.counters[p + "_n"] = double(us[0][m].size());
-    for (int pass = 0; pass < kPasses; ++pass) {
+    for (int pass = 0; pass < g_replay_passes; ++pass) {
       const std::string q = p + pass_names[pass];
       st.counters[q + "_p50"] = percentile(us[pass][m], 0.5);
       st.counters[q + "_p99"] = percentile(us[pass][m], 0.99);
@@ -460,12 +463,14 @@ HumanoidBench& humanoid() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  // --worst_ticks=N, --replay=FILE and --dump_hqp=PREFIX: ours, removed before Google Benchmark parses the rest
+  // --worst_ticks=N, --replay=FILE, --dump_hqp=PREFIX and --replay_passes=N: ours, removed before
+  // Google Benchmark parses the rest
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a.rfind("--worst_ticks=", 0) == 0) g_worst_ticks = std::atol(a.c_str() + 14);
     else if (a.rfind("--replay=", 0) == 0) g_replay = a.substr(9);
     else if (a.rfind("--dump_hqp=", 0) == 0) g_dump_hqp = a.substr(11);
+    else if (a.rfind("--replay_passes=", 0) == 0) g_replay_passes = std::clamp(std::atoi(a.c_str() + 16), 1, 3);
     else continue;
     for (int j = i; j + 1 < argc; ++j) argv[j] = argv[j + 1];
     --argc;

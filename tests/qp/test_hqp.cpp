@@ -500,8 +500,9 @@ TEST(Hqp, HotStartAddsAndDropsHardRowsBelowAnEqualityLevel) {
 // A repair changes the working set at every defect the check found, at once: two bounds that turn
 // active together (level 0, Z = I: fixed variables), one dropped and one added, two dropped; and
 // two lazy hard rows that turn violated together below an equality level (inserted by one repair).
-// Each call is solved hot with one repair of two changes, gives the analytic optimum
-// x = min(t, 0.5) and the cold solution; with hot_repair_candidates = 1 the same calls fall back.
+// Each call is solved hot with one repair of all its changes (kChanges), gives the analytic
+// optimum x = min(t, 0.5) and the cold solution; with hot_repair_candidates = 1 the calls with two
+// changes fall back.
 using BlockBounds = Hqp<3, Level<3, 0>>;
 using BlockLazy = Hqp<3, Level<1, 2>, Level<2, 0>>;
 TEST(Hqp, HotStartRepairsSeveralDefectsAtOnce) {

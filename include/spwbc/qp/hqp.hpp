@@ -166,7 +166,7 @@ class HqpCore {
   /// A change of the hot start's working set (hotAttempt): side Inactive drops row / bound
   /// `index`, otherwise it is added on that side.
   struct HotChange {
-    enum Kind { None, Row, Bound, Lazy } kind = None;  ///< Lazy: add a hard row not yet in the level QP (its key)
+    enum Kind { Row, Bound, Lazy } kind = Row;  ///< Lazy: add a hard row not yet in the level QP (its key)
     int index = -1;
     Side side = Side::Inactive;
   };
@@ -571,7 +571,7 @@ class HqpCore {
     }
     // Lazy hard rows: the hot start's level QP holds only the hard rows and bound rows that are
     // active in the previous working set; the others it checks at its solution on xi
-    // (lazyViolations) and adds one when violated, as a repair. Neither the other rows'
+    // (lazyViolations) and adds the violated ones, as a repair. Neither the other rows'
     // projections D_j Z, Z(v,:) nor the explicit Z are formed unless the active-set QP needs them.
     Side* mine = levelWs(I);
     lazy_ = warm && settings->hot_start && I > 0;
@@ -817,13 +817,9 @@ class HqpCore {
     // from the active-set QP's, exact signs 1e-6, which is the distance of either to the
     // reference solver). A negative multiplier, however small, is a defect (dropped by a repair);
     // an exact zero satisfies the conditions.
-    // Candidate changes, every one of them (pushChange): drops (a negative multiplier) and adds (a
-    // violated row or bound, violation / ||row||).
-    int candidates = 0;
-    auto consider = [this, &candidates](HotChange::Kind kind, int index, Side side) {
-      ++candidates;
-      pushChange({kind, index, side});
-    };
+    // Candidate changes, every one of them (pushChange, counted in nch_): drops (a negative
+    // multiplier) and adds (a violated row or bound).
+    auto consider = [this](HotChange::Kind kind, int index, Side side) { pushChange({kind, index, side}); };
     for (int j = 0; j < k; ++j) {
       if (fixed_side[j] == Side::Inactive) {
         if (!(std::fabs(rd[j]) <= tol * sc)) return noRepair();  // stationarity: not repairable
@@ -892,20 +888,21 @@ class HqpCore {
     // Lazy hard rows (solveLevel): the hard rows not in the level QP, checked on xi; a violated one
     // is an `add` candidate like a violated row of the QP.
     if (lazy_) {
-      const int n = lazyViolations(level_, zhot);
-      if (n < 0) return noRepair();
-      candidates += n;
+      if (lazyViolations(level_, zhot) < 0) return noRepair();
     }
-    if (candidates > settings->hot_repair_candidates || nch_ != candidates) return noRepair();  // the QP's work
-    return candidates == 0;
+    if (nch_ > settings->hot_repair_candidates || nch_ > cap_changes) return noRepair();  // the QP's work
+    return nch_ == 0;
   }
   // hotAttempt's failure that no change of the working set repairs (none is made)
   bool noRepair() {
     nch_ = 0;
     return false;
   }
+  // Appends a candidate change; every one is counted, those beyond the capacity (which holds every
+  // row and bound at once) are not stored and make hotAttempt reject the repair.
   void pushChange(const HotChange& ch) {
-    if (nch_ < cap_changes) changes[nch_++] = ch;  // (the capacity holds every row and bound)
+    if (nch_ < cap_changes) changes[nch_] = ch;
+    ++nch_;
   }
 
   // Householder QR with column pivoting of B^T (k x me) in qr, all min(k, me) steps (column order
